@@ -213,3 +213,14 @@ def test_queries_before_update_fail_clearly():
     robot = RobotModel.icub()
     with pytest.raises(RuntimeError, match="update"):
         robot.com()
+
+
+def test_update_with_the_same_state_keeps_the_cache(icub, rng):
+    q, v = random_configuration(icub, rng), rng.normal(size=icub.nv)
+    icub.update(q, v)
+    jacobian = icub.frame_jacobian("l_sole")
+    icub.update(q.copy(), v.copy())
+    assert icub.frame_jacobian("l_sole") is jacobian
+    v[0] += 1e-3
+    icub.update(q, v)
+    assert icub.frame_jacobian("l_sole") is not jacobian

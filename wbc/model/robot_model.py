@@ -258,9 +258,14 @@ class RobotModel:
     # --- per-step update ---------------------------------------------------------------
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Compute kinematics and dynamics for state (q, v); queries then read the cache."""
+        """Compute kinematics and dynamics for state (q, v); queries then read the cache.
+
+        Calling it again with the same state is free.
+        """
         q = check_vector("q", q, self.nq)
         v = check_vector("v", v, self.nv)
+        if self._updated and np.array_equal(q, self._q) and np.array_equal(v, self._v):
+            return  # same state: the simulator and a controller sharing this model pay once
         self._q = q.copy()
         self._v = v.copy()
         pin.computeAllTerms(self.model, self.data, self._q, self._v)
