@@ -224,3 +224,12 @@ def test_update_with_the_same_state_keeps_the_cache(icub, rng):
     v[0] += 1e-3
     icub.update(q, v)
     assert icub.frame_jacobian("l_sole") is not jacobian
+
+
+def test_gravity_sets_the_generalized_gravity_force(icub):
+    weightless = RobotModel(icub.model, gravity=(0.0, 0.0, 0.0))
+    weightless.update(weightless.neutral(), np.zeros(weightless.nv))
+    np.testing.assert_allclose(weightless.gravity_force, 0.0, atol=1e-12)
+    icub.update(icub.neutral(), np.zeros(icub.nv))
+    # on the free flyer, the gravity force is the weight along −z of the world
+    assert icub.gravity_force[2] == pytest.approx(-9.81 * icub.total_mass)

@@ -56,6 +56,7 @@ class RobotModel:
             one-DoF joint of ``model`` (the free flyer and the objects are not actuated).
         objects: scene objects to append to the model (boxes, doors, tables, ...).
         urdf_path: description the model was built from, if any (for meshes).
+        gravity: gravity acceleration in the world [m/s²] (default z-up, −9.81).
     """
 
     def __init__(
@@ -65,8 +66,10 @@ class RobotModel:
         actuated_joints: Sequence[str] | None = None,
         objects: Iterable[SceneObject] = (),
         urdf_path: str | Path | None = None,
+        gravity: Sequence[float] = (0.0, 0.0, -9.81),
     ) -> None:
         model = pin.Model(model)
+        model.gravity = pin.Motion(check_vector("gravity", gravity, 3), np.zeros(3))
         robot_joints = list(model.names[1:])
         if actuated_joints is None:
             actuated_joints = [n for n in robot_joints if model.joints[model.getJointId(n)].nv == 1]
@@ -111,6 +114,7 @@ class RobotModel:
         floating_base: bool = True,
         actuated_joints: Sequence[str] | None = None,
         objects: Iterable[SceneObject] = (),
+        gravity: Sequence[float] = (0.0, 0.0, -9.81),
     ) -> RobotModel:
         """Load a URDF, with a free-flyer root joint (``root_joint``) or a fixed base."""
         path = Path(path)
@@ -122,7 +126,9 @@ class RobotModel:
             model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
         else:
             model = pin.buildModelFromUrdf(str(path))
-        return cls(model, actuated_joints=actuated_joints, objects=objects, urdf_path=path)
+        return cls(
+            model, actuated_joints=actuated_joints, objects=objects, urdf_path=path, gravity=gravity
+        )
 
     @classmethod
     def icub(cls, *, objects: Iterable[SceneObject] = (), floating_base: bool = True) -> RobotModel:
