@@ -12,6 +12,7 @@ from wbc.exceptions import (
     NonFiniteError,
     ResourceNotFound,
     UnknownNameError,
+    UnsupportedPairError,
     WbcError,
 )
 
@@ -26,6 +27,7 @@ __all__ = [
     "NonFiniteError",
     "ResourceNotFound",
     "UnknownNameError",
+    "UnsupportedPairError",
     "WbcError",
     "__version__",
 ]

@@ -41,3 +41,19 @@ class NonFiniteError(WbcError, ValueError):
 
 class ConfigError(WbcError, ValueError):
     """An invalid experiment configuration."""
+
+
+class UnsupportedPairError(ConfigError):
+    """Two shapes for which no distance (collision) function exists."""
+
+
+class QPError(WbcError):
+    """A quadratic program that cannot be set up as asked (settings, backend, options).
+
+    A QP that is well formed but has no solution is not an error: the solvers report
+    it in ``Solution.success`` and ``Solution.status``.
+    """
+
+
+class UnknownBackendError(QPError, UnknownNameError):
+    """A QP backend that is not supported by wbc or not installed."""
