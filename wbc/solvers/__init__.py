@@ -1,0 +1,45 @@
+"""Solver-agnostic QP layer: objectives and constraints, backends through qpsolvers,
+weighted (Algorithm 6) and hierarchical (Algorithm 5) strategies over a stack of levels.
+
+This package knows nothing of robots: a level is a list of :class:`Objective`
+(ω² ‖A x − b‖²) and the constraints are one :class:`Constraints` block.
+"""
+
+from wbc.exceptions import QPError, UnknownBackendError
+from wbc.solvers.build import DEFAULT_REGULARIZATION, build_qp
+from wbc.solvers.constraints import Constraints
+from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace, independent_equalities
+from wbc.solvers.hierarchical import HierarchicalStrategy
+from wbc.solvers.objective import Objective
+from wbc.solvers.settings import (
+    SUPPORTED_BACKENDS,
+    TOLERANCE_OPTIONS,
+    WARM_START_BACKENDS,
+    SolverSettings,
+    available_backends,
+)
+from wbc.solvers.solution import LevelStatistics, Solution
+from wbc.solvers.solve import solve_qp
+from wbc.solvers.weighted import WeightedStrategy
+
+__all__ = [
+    "DEFAULT_RANK_TOLERANCE",
+    "DEFAULT_REGULARIZATION",
+    "SUPPORTED_BACKENDS",
+    "TOLERANCE_OPTIONS",
+    "WARM_START_BACKENDS",
+    "Constraints",
+    "HierarchicalStrategy",
+    "LevelStatistics",
+    "Objective",
+    "QPError",
+    "RowSpace",
+    "Solution",
+    "SolverSettings",
+    "UnknownBackendError",
+    "WeightedStrategy",
+    "available_backends",
+    "build_qp",
+    "independent_equalities",
+    "solve_qp",
+]

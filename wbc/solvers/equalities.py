@@ -1,0 +1,89 @@
+"""Keeping an independent subset of stacked equality rows (full-rank extraction, §2.2.2).
+
+The thesis requires a full-rank equality matrix before solving (footnote 6 of §2.2.2,
+done there by an SVD). Here rows are chosen, block after block, by a rank-revealing
+(column-pivoted) QR of the part of each new row that is orthogonal to the rows already
+kept: a row whose unit direction lies within ``tolerance`` of their span is dropped.
+Kept rows are original rows, so their meaning and scale are untouched, and the cost of
+a new block is O(m_new · n · rank) instead of refactorising the whole stack.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+DEFAULT_RANK_TOLERANCE = 1e-9
+"""Sine of the angle below which a row is taken as dependent on the kept rows."""
+
+
+class RowSpace:
+    """Orthonormal basis of the span of the equality rows kept so far.
+
+    Args:
+        n: number of variables (row length).
+        tolerance: a row is dependent when the component of its unit direction
+            orthogonal to the kept rows is shorter than this.
+    """
+
+    def __init__(self, n: int, tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
+        self.n = n
+        self.tolerance = float(tolerance)
+        self._basis = np.zeros((n, 0))  # orthonormal columns spanning the kept rows
+
+    @property
+    def rank(self) -> int:
+        """Number of independent rows kept so far."""
+        return self._basis.shape[1]
+
+    @property
+    def is_full(self) -> bool:
+        """True when the kept rows determine x entirely (rank n)."""
+        return self.rank >= self.n
+
+    def copy(self) -> RowSpace:
+        """An independent copy (to try a block without committing it)."""
+        other = RowSpace(self.n, self.tolerance)
+        other._basis = self._basis.copy()
+        return other
+
+    def add(self, rows: np.ndarray) -> np.ndarray:
+        """Keep the rows of ``rows`` [(m, n)] independent of each other and of the span.
+
+        Returns:
+            Sorted indices of the kept rows; the span grows by them.
+        """
+        m = rows.shape[0]
+        if m == 0 or self.is_full:
+            return np.zeros(0, dtype=int)
+        norms = np.linalg.norm(rows, axis=1)
+        nonzero = np.flatnonzero(norms > 0.0)
+        if nonzero.size == 0:
+            return np.zeros(0, dtype=int)
+        directions = rows[nonzero] / norms[nonzero, None]
+        basis = self._basis
+        if basis.shape[1]:
+            # twice is enough: classical Gram-Schmidt re-orthogonalised once
+            directions = directions - (directions @ basis) @ basis.T
+            directions = directions - (directions @ basis) @ basis.T
+        q, r, pivots = scipy.linalg.qr(directions.T, mode="economic", pivoting=True,
+                                       check_finite=False)
+        diagonal = np.abs(np.diag(r))
+        count = int(np.count_nonzero(diagonal > self.tolerance))
+        count = min(count, self.n - self.rank)
+        if count == 0:
+            return np.zeros(0, dtype=int)
+        self._basis = np.hstack([basis, q[:, :count]])
+        return np.sort(nonzero[pivots[:count]])
+
+
+def independent_equalities(A: np.ndarray, b: np.ndarray,
+                           tolerance: float = DEFAULT_RANK_TOLERANCE
+                           ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Independent rows of A x = b: (A_kept, b_kept, number of rows dropped).
+
+    Dropping a row keeps the solution set only if the row is consistent with the kept
+    ones; callers check the full system's residual afterwards.
+    """
+    kept = RowSpace(A.shape[1], tolerance).add(A)
+    return A[kept], b[kept], A.shape[0] - kept.size

@@ -1,0 +1,144 @@
+"""Hierarchical strategy (Algorithm 5): a cascade of QPs, one per priority level.
+
+Level i minimises ½ (T_i + ω0² T0) subject to the constraints and to E_j x = E_j x_j*
+for every level j < i (Eq. 2.46, Algorithm 5), where E_j stacks the rows of level j's
+objectives. Two implementation choices keep the cascade robust:
+
+* the right-hand sides are taken at the latest solution x_{i-1}*, which satisfies
+  every E_j x = E_j x_j* (j < i) already: the stacked system is then exactly
+  consistent, and so is the problem (x_{i-1}* is feasible);
+* the stacked rows are reduced to an independent set (:class:`RowSpace`): redundant
+  or dependent rows, e.g. a task repeated below or a posture task covering a CoM task,
+  would otherwise break backends that need full row rank (quadprog, cvxopt).
+
+When the kept rows reach rank n, x is determined and the remaining levels are not
+solved. When a level fails, the cascade stops and returns the solution of the level
+above it (``failed_level`` names the failed one).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from wbc.solvers.build import DEFAULT_REGULARIZATION, cost_matrices, make_problem
+from wbc.solvers.constraints import Constraints
+from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace
+from wbc.solvers.objective import Objective
+from wbc.solvers.settings import SolverSettings
+from wbc.solvers.solution import LevelStatistics, Solution
+from wbc.solvers.solve import solve_qp
+from wbc.solvers.strategy import (
+    Levels,
+    Strategy,
+    check_against_constraints,
+    check_levels,
+    level_costs,
+)
+
+
+def _level_rows(level: list[Objective], n: int) -> np.ndarray:
+    """Rows E_i of a level's (weighted, non-empty) objectives [(m_i, n)]."""
+    rows = [objective.A for objective in level if objective.weight > 0.0 and objective.m]
+    return np.vstack(rows) if rows else np.zeros((0, n))
+
+
+class HierarchicalStrategy(Strategy):
+    """Algorithm 5: strict priorities, level 0 first, one QP per level.
+
+    Within a level, objectives are weighted by their ω (Eq. 2.48); across levels the
+    priority is strict. Each level remembers its previous solution for warm start.
+
+    Args:
+        regularization: ω0 of T0 = ‖x‖² added to every level (cost ω0² ‖x‖²).
+        rank_tolerance: sine below which a stacked equality row counts as dependent.
+    """
+
+    def __init__(self, regularization: float = DEFAULT_REGULARIZATION,
+                 rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
+        super().__init__(regularization, rank_tolerance)
+
+    def solve(self, levels: Levels, constraints: Constraints | None,
+              settings: SolverSettings) -> Solution:
+        """Solve the cascade; see the module docstring."""
+        checked, n = check_levels(levels, constraints)
+        c = constraints if constraints is not None else Constraints(n)
+        space = RowSpace(n, self.rank_tolerance)
+        equalities, rhs, dropped = np.zeros((0, n)), np.zeros(0), 0
+        if c.A is not None:
+            kept = space.add(c.A)
+            equalities, rhs, dropped = c.A[kept], c.b[kept], c.n_eq - kept.size
+        solvable = [i for i, level in enumerate(checked) if _level_rows(level, n).shape[0]]
+        if not solvable:  # nothing to optimise but T0: one QP over the constraints
+            solvable = [0]
+        stages = checked or [[]]
+        x: np.ndarray | None = None
+        last: Solution | None = None
+        statistics: list[LevelStatistics] = []
+        failed: int | None = None
+        reason = ""
+        for i in solvable:
+            if space.is_full and x is not None:
+                statistics.append(LevelStatistics(
+                    level=i, success=True, status="determined by the levels above",
+                    primal_residual=0.0, solve_time=0.0, iterations=0,
+                    equality_rows=equalities.shape[0], dropped_rows=0))
+                continue
+            P, q = cost_matrices(stages[i], n, self.regularization)
+            problem = make_problem(P, q, equalities, rhs, c.G, c.h, c.lb, c.ub)
+            result = solve_qp(problem, settings, self._initial_guess(i, n, settings))
+            if result.success:
+                violation, rejection = check_against_constraints(constraints, result.x, settings)
+                if rejection is not None:
+                    result = dataclasses.replace(result, success=False, status=rejection,
+                                                 primal_residual=violation)
+            statistics.append(LevelStatistics(
+                level=i, success=result.success, status=result.status,
+                primal_residual=result.primal_residual, solve_time=result.solve_time,
+                iterations=result.iterations, equality_rows=equalities.shape[0],
+                dropped_rows=dropped))
+            last = result
+            if not result.success:
+                failed, reason = i, result.status
+                break
+            x = result.x
+            self._remember(i, x)
+            rows = _level_rows(stages[i], n)
+            kept = space.add(rows)
+            dropped = rows.shape[0] - kept.size
+            equalities = np.vstack([equalities, rows[kept]])
+            rhs = equalities @ x
+        return self._report(checked, constraints, settings, x, last, statistics, failed, reason)
+
+    def _report(self, checked: list[list[Objective]], constraints: Constraints | None,
+                settings: SolverSettings, x: np.ndarray | None, last: Solution | None,
+                statistics: list[LevelStatistics], failed: int | None,
+                reason: str) -> Solution:
+        solved = [s.level for s in statistics if s.success]
+        if failed is None:
+            status = f"solved {len(statistics)} level(s)"
+        elif x is None:
+            status = f"level {failed} failed: {reason}"
+        else:
+            status = (f"level {failed} failed: {reason}; x solves levels "
+                      f"{', '.join(map(str, solved))}")
+        iterations = [s.iterations for s in statistics]
+        residual = np.inf
+        if x is not None:
+            residual = constraints.violation(x) if constraints is not None else 0.0
+        return Solution(
+            x=x,
+            success=failed is None and x is not None,
+            status=status,
+            primal_residual=residual,
+            dual_residual=last.dual_residual if last is not None and last.success else None,
+            duality_gap=last.duality_gap if last is not None and last.success else None,
+            objective=last.objective if last is not None and last.success else None,
+            solve_time=sum(s.solve_time for s in statistics),
+            backend=settings.backend,
+            iterations=None if None in iterations else sum(iterations),
+            levels=tuple(statistics),
+            level_costs=level_costs(checked, x) if x is not None else (),
+            failed_level=failed,
+        )

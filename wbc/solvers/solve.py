@@ -1,0 +1,196 @@
+"""Solving one QP on any backend, then checking the answer instead of trusting it."""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import qpsolvers
+from qpsolvers.exceptions import ParamError
+from qpsolvers.exceptions import QPError as BackendError
+from qpsolvers.warnings import SparseConversionWarning
+
+from wbc.exceptions import DimensionError, NonFiniteError, QPError
+from wbc.solvers._checks import as_vector
+from wbc.solvers.settings import SolverSettings
+from wbc.solvers.solution import Solution
+
+
+def _iterations_from_info(result: qpsolvers.Solution) -> int | None:
+    info = result.extras.get("info")
+    return int(info.iter) if info is not None and hasattr(info, "iter") else None
+
+
+def _status_from_info(result: qpsolvers.Solution) -> str | None:
+    info = result.extras.get("info")
+    return None if info is None else str(info.status)
+
+
+def _status_from_extras(result: qpsolvers.Solution) -> str | None:
+    status = result.extras.get("status") if isinstance(result.extras, dict) else None
+    return None if status is None else str(status)
+
+
+def _cvxopt_iterations(result: qpsolvers.Solution) -> int | None:
+    iterations = result.extras.get("iterations") if isinstance(result.extras, dict) else None
+    return None if iterations is None else int(iterations)
+
+
+def _quadprog_iterations(result: qpsolvers.Solution) -> int | None:
+    iterations = result.extras.get("iterations")
+    return None if iterations is None else int(np.atleast_1d(iterations)[0])
+
+
+def _unknown(result: qpsolvers.Solution) -> None:
+    return None
+
+
+# backend -> (status reader, iteration reader); None status falls back to found/not found
+_REPORT_READERS: dict[str, tuple[Callable[[qpsolvers.Solution], Any], ...]] = {
+    "clarabel": (_status_from_extras, _unknown),
+    "cvxopt": (_status_from_extras, _cvxopt_iterations),
+    "daqp": (_unknown, _unknown),
+    "osqp": (_status_from_info, _iterations_from_info),
+    "piqp": (_status_from_info, _iterations_from_info),
+    "proxqp": (_status_from_info, _iterations_from_info),
+    "quadprog": (_unknown, _quadprog_iterations),
+}
+
+
+def check_problem(problem: qpsolvers.Problem) -> int:
+    """Number of variables of ``problem``; raise if a shape is wrong or a value not finite."""
+    if not isinstance(problem, qpsolvers.Problem):
+        raise QPError(f"solve_qp expects a qpsolvers.Problem, got {type(problem).__name__}")
+    q = np.asarray(problem.q)
+    if q.ndim != 1:
+        raise DimensionError(f"QP: q must be a vector, got shape {q.shape}")
+    n = q.size
+    as_vector(q, "QP", "q", n)
+    P = np.asarray(problem.P)
+    if P.shape != (n, n):
+        raise DimensionError(f"QP: P must have shape ({n}, {n}), got {P.shape}")
+    if not np.isfinite(P).all():
+        raise NonFiniteError("QP: P has non-finite entries")
+    for matrix_name, vector_name in (("A", "b"), ("G", "h")):
+        matrix, vector = getattr(problem, matrix_name), getattr(problem, vector_name)
+        if (matrix is None) != (vector is None):
+            raise QPError(f"QP: {matrix_name} and {vector_name} must be given together")
+        if matrix is None:
+            continue
+        matrix = np.asarray(matrix)
+        if matrix.ndim != 2 or matrix.shape[1] != n:
+            raise DimensionError(f"QP: {matrix_name} must have shape (m, {n}), "
+                                 f"got {matrix.shape}")
+        if not np.isfinite(matrix).all():
+            raise NonFiniteError(f"QP: {matrix_name} has non-finite entries")
+        as_vector(vector, "QP", vector_name, matrix.shape[0])
+    if problem.lb is not None:
+        as_vector(problem.lb, "QP", "lb", n, allow="lower")
+    if problem.ub is not None:
+        as_vector(problem.ub, "QP", "ub", n, allow="upper")
+    return n
+
+
+def primal_residual(problem: qpsolvers.Problem, x: np.ndarray) -> tuple[float, float]:
+    """(max constraint violation at x, magnitude of the problem's terms) (see SolverSettings)."""
+    residual, scale = 0.0, max(1.0, float(np.max(np.abs(x), initial=0.0)))
+    if problem.A is not None:
+        Ax = problem.A @ x
+        residual = max(residual, float(np.max(np.abs(Ax - problem.b), initial=0.0)))
+        scale = max(scale, float(np.max(np.abs(Ax), initial=0.0)),
+                    float(np.max(np.abs(problem.b), initial=0.0)))
+    if problem.G is not None:
+        Gx = problem.G @ x
+        residual = max(residual, float(np.max(Gx - problem.h, initial=0.0)))
+        scale = max(scale, float(np.max(np.abs(Gx), initial=0.0)),
+                    float(np.max(np.abs(problem.h), initial=0.0)))
+    if problem.lb is not None:
+        residual = max(residual, float(np.max(problem.lb - x, initial=0.0)))
+    if problem.ub is not None:
+        residual = max(residual, float(np.max(x - problem.ub, initial=0.0)))
+    return residual, scale
+
+
+def _failure(settings: SolverSettings, status: str, solve_time: float = 0.0,
+             iterations: int | None = None, residual: float = np.inf) -> Solution:
+    return Solution(x=None, success=False, status=status, primal_residual=residual,
+                    dual_residual=None, objective=None, solve_time=solve_time,
+                    backend=settings.backend, iterations=iterations)
+
+
+def _finite_or_none(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
+             initvals: np.ndarray | None = None) -> Solution:
+    """Solve ``problem`` with ``settings.backend`` and check the answer.
+
+    The backend's options come from ``settings`` (tolerance mapping, iteration limit,
+    raw options). ``initvals`` is passed only when ``settings.warm_start`` and the
+    backend uses an initial guess. The solution is accepted (``success``) when the
+    backend reports it optimal, x is finite and its primal residual is below
+    ``settings.primal_threshold``. A failed or infeasible solve never raises: it returns
+    ``success=False`` with the reason in ``status``.
+
+    Raises:
+        DimensionError, NonFiniteError: malformed problem data.
+        QPError: the backend rejected the options given in ``settings``.
+    """
+    if not isinstance(settings, SolverSettings):
+        raise QPError(f"settings must be SolverSettings, got {type(settings).__name__}")
+    n = check_problem(problem)
+    if problem.lb is not None and problem.ub is not None:
+        crossed = np.flatnonzero(problem.lb > problem.ub)
+        if crossed.size:
+            return _failure(settings, f"infeasible: lb > ub for variables {crossed[:10].tolist()}")
+    guess = None
+    if initvals is not None and settings.uses_warm_start:
+        guess = as_vector(initvals, "solve_qp", "initvals", n)
+    backend = settings.backend
+    caught: list[warnings.WarningMessage] = []
+    start = time.perf_counter()
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            warnings.simplefilter("ignore", SparseConversionWarning)  # dense by design
+            result = qpsolvers.solve_problem(problem, backend, initvals=guess,
+                                             **settings.backend_options)
+    except ParamError as exc:
+        raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
+                      f"{exc}") from exc
+    except TypeError as exc:
+        raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
+                      f"{exc}") from exc
+    except (BackendError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        return _failure(settings, f"{backend} failed: {type(exc).__name__}: {exc}",
+                        time.perf_counter() - start)
+    solve_time = time.perf_counter() - start
+    read_status, read_iterations = _REPORT_READERS[backend]
+    status = read_status(result) or ("solved" if result.found else "no solution found")
+    notes = "; ".join(dict.fromkeys(str(w.message) for w in caught))
+    if notes:
+        status = f"{status} ({notes})"
+    iterations = read_iterations(result)
+    x = None if result.x is None else np.asarray(result.x, dtype=float).reshape(-1)
+    if not result.found:
+        return _failure(settings, f"{backend}: {status}", solve_time, iterations)
+    if x is None or x.shape != (n,) or not np.isfinite(x).all():
+        return _failure(settings, f"{backend} reported {status} but returned no finite x",
+                        solve_time, iterations)
+    residual, scale = primal_residual(problem, x)
+    threshold = settings.primal_threshold(scale)
+    if residual > threshold:
+        return _failure(settings, f"{backend} reported {status} but the primal residual "
+                        f"{residual:.3g} exceeds {threshold:.3g}", solve_time, iterations,
+                        residual)
+    return Solution(
+        x=x, success=True, status=status, primal_residual=residual,
+        dual_residual=_finite_or_none(result.dual_residual()),
+        duality_gap=_finite_or_none(result.duality_gap()),
+        objective=float(0.5 * x @ (problem.P @ x) + problem.q @ x),
+        solve_time=solve_time, backend=backend, iterations=iterations,
+    )
