@@ -4,21 +4,31 @@ Every backend is reached through ``qpsolvers`` under its own keyword. Several de
 to loose tolerances (proxqp, osqp: ≈ 1e-3), so :class:`SolverSettings` maps its one
 ``tolerance`` ε explicitly onto each backend's own stopping criteria:
 
-============  ===========================================================  ============
-backend       options set from ε                                           max_iter as
-============  ===========================================================  ============
-proxqp        eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
-              eps_duality_gap_abs = eps_duality_gap_rel = ε
-osqp          eps_abs = eps_rel = ε, polishing = True (active-set          max_iter
-              refinement of the ADMM iterate), raise_error = False
-piqp          eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
-              eps_duality_gap_abs = eps_duality_gap_rel = ε
-clarabel      tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
-cvxopt        abstol = reltol = feastol = ε                                maxiters
-daqp          primal_tol = ε, dual_tol = min(ε, 1e-12) (its default        iter_limit
-              dual tolerance is already tighter than any ε asked here)
-quadprog      none: a dual active-set method solved to machine precision   (no limit)
-============  ===========================================================  ============
+========  ===========================================================  ==========
+backend   options set from ε                                           max_iter
+========  ===========================================================  ==========
+proxqp    eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
+          eps_duality_gap_abs = eps_duality_gap_rel = ε
+osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
+          polish_refine_iter = 10 (a), raise_error = False
+piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
+          eps_duality_gap_abs = eps_duality_gap_rel = ε
+clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
+cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b)            maxiters
+daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
+          eta_prox = ε / 100 (d)
+quadprog  none: dual active set, exact up to rounding (e)              (none)
+========  ===========================================================  ==========
+
+(a) polishing solves the KKT system of the ADMM active set; its default 3 refinement
+    steps leave errors ≈ 1e-3 when P has a condition number ≈ 1e6 (weights 1 and 1e-3).
+(b) iterative refinement of its KKT solves, without which it stops on a singular KKT
+    matrix a step short of ε = 1e-8 on cascade levels.
+(c) daqp's default; tighter values make it cycle when P is near singular.
+(d) stop of its proximal outer loop (used when P is near singular): the default
+    leaves errors ≈ 1 in the directions weighted by ω² ≈ 1e-6.
+(e) its Cholesky factorisation needs P ≻ 0: :func:`~wbc.solvers.solve_qp` adds
+    1e-12 · max diag(P) to the diagonal (see ``DEFINITE_COST_FLOOR``).
 
 ε also sets the primal-residual threshold that decides whether a returned point is
 accepted (see :attr:`SolverSettings.max_primal_residual`).
@@ -43,7 +53,8 @@ def _proxqp(tolerance: float) -> dict[str, Any]:
 
 
 def _osqp(tolerance: float) -> dict[str, Any]:
-    return {"eps_abs": tolerance, "eps_rel": tolerance, "polishing": True, "raise_error": False}
+    return {"eps_abs": tolerance, "eps_rel": tolerance, "polishing": True,
+            "polish_refine_iter": 10, "raise_error": False}
 
 
 def _piqp(tolerance: float) -> dict[str, Any]:
@@ -56,11 +67,11 @@ def _clarabel(tolerance: float) -> dict[str, Any]:
 
 
 def _cvxopt(tolerance: float) -> dict[str, Any]:
-    return {"abstol": tolerance, "reltol": tolerance, "feastol": tolerance}
+    return {"abstol": tolerance, "reltol": tolerance, "feastol": tolerance, "refinement": 2}
 
 
 def _daqp(tolerance: float) -> dict[str, Any]:
-    return {"primal_tol": tolerance, "dual_tol": min(tolerance, 1e-12)}
+    return {"primal_tol": tolerance, "dual_tol": min(tolerance, 1e-12), "eta_prox": 1e-2 * tolerance}
 
 
 def _quadprog(tolerance: float) -> dict[str, Any]:

@@ -15,7 +15,8 @@ from qpsolvers.warnings import SparseConversionWarning
 
 from wbc.exceptions import DimensionError, NonFiniteError, QPError
 from wbc.solvers._checks import as_vector
-from wbc.solvers.settings import SolverSettings
+from wbc.solvers.kkt import kkt_residuals, primal_residual
+from wbc.solvers.settings import RESIDUAL_MARGIN, SolverSettings
 from wbc.solvers.solution import Solution
 
 
@@ -60,6 +61,24 @@ _REPORT_READERS: dict[str, tuple[Callable[[qpsolvers.Solution], Any], ...]] = {
 }
 
 
+DEFINITE_COST_FLOOR = {"quadprog": 1e-12}
+"""Backends whose Cholesky needs P ≻ 0: smallest diagonal shift, relative to max diag(P).
+
+quadprog factorises P; with the regularisation ω0² = 1e-14 of a rank-deficient task
+(the usual case in a cascade) the factorisation fails below ≈ n·eps·‖P‖. The shift
+only fixes the directions no objective constrains (the ones T0 is there for).
+"""
+
+
+def _with_definite_cost(problem: qpsolvers.Problem, floor: float) -> qpsolvers.Problem:
+    """Copy of ``problem`` with floor · max diag(P) added to the diagonal of P."""
+    P = np.array(problem.P, dtype=float)
+    largest = float(np.max(np.diagonal(P), initial=0.0))
+    P.flat[:: P.shape[0] + 1] += floor * (largest if largest > 0.0 else 1.0)
+    return qpsolvers.Problem(P, problem.q, problem.G, problem.h, problem.A, problem.b,
+                             problem.lb, problem.ub)
+
+
 def check_problem(problem: qpsolvers.Problem) -> int:
     """Number of variables of ``problem``; raise if a shape is wrong or a value not finite."""
     if not isinstance(problem, qpsolvers.Problem):
@@ -94,26 +113,6 @@ def check_problem(problem: qpsolvers.Problem) -> int:
     return n
 
 
-def primal_residual(problem: qpsolvers.Problem, x: np.ndarray) -> tuple[float, float]:
-    """(max constraint violation at x, magnitude of the problem's terms) (see SolverSettings)."""
-    residual, scale = 0.0, max(1.0, float(np.max(np.abs(x), initial=0.0)))
-    if problem.A is not None:
-        Ax = problem.A @ x
-        residual = max(residual, float(np.max(np.abs(Ax - problem.b), initial=0.0)))
-        scale = max(scale, float(np.max(np.abs(Ax), initial=0.0)),
-                    float(np.max(np.abs(problem.b), initial=0.0)))
-    if problem.G is not None:
-        Gx = problem.G @ x
-        residual = max(residual, float(np.max(Gx - problem.h, initial=0.0)))
-        scale = max(scale, float(np.max(np.abs(Gx), initial=0.0)),
-                    float(np.max(np.abs(problem.h), initial=0.0)))
-    if problem.lb is not None:
-        residual = max(residual, float(np.max(problem.lb - x, initial=0.0)))
-    if problem.ub is not None:
-        residual = max(residual, float(np.max(x - problem.ub, initial=0.0)))
-    return residual, scale
-
-
 def _failure(settings: SolverSettings, status: str, solve_time: float = 0.0,
              iterations: int | None = None, residual: float = np.inf) -> Solution:
     return Solution(x=None, success=False, status=status, primal_residual=residual,
@@ -121,8 +120,8 @@ def _failure(settings: SolverSettings, status: str, solve_time: float = 0.0,
                     backend=settings.backend, iterations=iterations)
 
 
-def _finite_or_none(value: float) -> float | None:
-    return float(value) if np.isfinite(value) else None
+def _array(value: object) -> np.ndarray | None:
+    return None if value is None else np.asarray(value, dtype=float).reshape(-1)
 
 
 def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
@@ -151,18 +150,21 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
     if initvals is not None and settings.uses_warm_start:
         guess = as_vector(initvals, "solve_qp", "initvals", n)
     backend = settings.backend
+    backend_problem = problem
+    if backend in DEFINITE_COST_FLOOR:
+        backend_problem = _with_definite_cost(problem, DEFINITE_COST_FLOOR[backend])
     caught: list[warnings.WarningMessage] = []
     start = time.perf_counter()
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             warnings.simplefilter("ignore", SparseConversionWarning)  # dense by design
-            result = qpsolvers.solve_problem(problem, backend, initvals=guess,
+            result = qpsolvers.solve_problem(backend_problem, backend, initvals=guess,
                                              **settings.backend_options)
     except ParamError as exc:
         raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
                       f"{exc}") from exc
-    except TypeError as exc:
+    except (TypeError, AttributeError) as exc:
         raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
                       f"{exc}") from exc
     except (BackendError, ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
@@ -176,12 +178,19 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
         status = f"{status} ({notes})"
     iterations = read_iterations(result)
     x = None if result.x is None else np.asarray(result.x, dtype=float).reshape(-1)
-    if not result.found:
-        return _failure(settings, f"{backend}: {status}", solve_time, iterations)
     if x is None or x.shape != (n,) or not np.isfinite(x).all():
-        return _failure(settings, f"{backend} reported {status} but returned no finite x",
+        return _failure(settings, f"{backend}: {status}" if not result.found else
+                        f"{backend} reported {status} but returned no finite x",
                         solve_time, iterations)
     residual, scale = primal_residual(problem, x)
+    kkt = kkt_residuals(problem, x, _array(result.y), _array(result.z), _array(result.z_box))
+    if not result.found:
+        # Not certified by the backend (e.g. cvxopt stopping on a singular KKT matrix
+        # one step short of ε): accept the point only if its KKT residuals prove it.
+        if kkt is None or not kkt.within(settings.tolerance, RESIDUAL_MARGIN):
+            return _failure(settings, f"{backend}: {status}", solve_time, iterations, residual)
+        status = (f"{status}; accepted on KKT residuals (primal {kkt.primal:.2g}, "
+                  f"dual {kkt.dual:.2g}, gap {kkt.gap:.2g})")
     threshold = settings.primal_threshold(scale)
     if residual > threshold:
         return _failure(settings, f"{backend} reported {status} but the primal residual "
@@ -189,8 +198,8 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
                         residual)
     return Solution(
         x=x, success=True, status=status, primal_residual=residual,
-        dual_residual=_finite_or_none(result.dual_residual()),
-        duality_gap=_finite_or_none(result.duality_gap()),
+        dual_residual=None if kkt is None else kkt.dual,
+        duality_gap=None if kkt is None else kkt.gap,
         objective=float(0.5 * x @ (problem.P @ x) + problem.q @ x),
         solve_time=solve_time, backend=backend, iterations=iterations,
     )

@@ -1,0 +1,69 @@
+"""Backends under test, their accuracy on the known-answer QPs, and QP generators."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from wbc.solvers import Constraints, Objective, available_backends
+
+BACKENDS = available_backends()
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """What a backend reaches at the default ε = 1e-8 (max-norm errors).
+
+    Attributes:
+        x: error on x of a known-answer QP whose active constraints have multipliers
+            of order one (interior-point backends stop at a duality gap ≈ ε, which
+            leaves errors ≈ ε/multiplier on x; active-set backends are exact).
+        weighted: |x_weighted − x_hierarchical| with weights 1 and 1e-3 (costs 1 and
+            1e-6) at ε = 1e-10: the directions of cost 1e-6 are resolved to ≈ ε/1e-6.
+    """
+
+    x: float
+    weighted: float
+
+
+ACCURACY = {
+    "clarabel": Accuracy(x=1e-6, weighted=1e-3),
+    "cvxopt": Accuracy(x=1e-6, weighted=1e-3),
+    "daqp": Accuracy(x=1e-10, weighted=1e-5),
+    "osqp": Accuracy(x=1e-8, weighted=1e-4),
+    "piqp": Accuracy(x=1e-6, weighted=1e-3),
+    "proxqp": Accuracy(x=1e-6, weighted=1e-3),
+    "quadprog": Accuracy(x=1e-10, weighted=1e-5),
+}
+
+
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    """Every test taking ``backend`` runs on every installed backend (test id = keyword)."""
+    if "backend" in metafunc.fixturenames:
+        metafunc.parametrize("backend", BACKENDS)
+
+
+def orthonormal_rows(rng: np.random.Generator, n: int) -> np.ndarray:
+    """A random orthogonal matrix [(n, n)] (its rows are orthonormal)."""
+    q, r = np.linalg.qr(rng.normal(size=(n, n)))
+    return q * np.sign(np.diag(r))
+
+
+def two_level_problem(rng: np.random.Generator
+                      ) -> tuple[Constraints, Objective, Objective]:
+    """Constraints and two conflicting tasks whose rows span ℝⁿ with unit singular values.
+
+    One equality, box bounds ±1 (inactive or weakly active), a 3-row level-0 task on
+    orthonormal rows and a 4-row level-1 task that overlaps it: the hierarchical
+    solution is unique and the weighted one is well conditioned in every direction.
+    """
+    n = 8
+    basis = orthonormal_rows(rng, n)
+    constraints = Constraints(n, A=basis[:1], b=np.array([0.3]), lb=-np.ones(n), ub=np.ones(n),
+                              name="equality and box")
+    level0 = Objective(basis[1:4], rng.uniform(-0.5, 0.5, 3), name="level 0")
+    level1 = Objective(basis[4:8] + 0.5 * rng.normal(size=(4, 3)) @ basis[1:4],
+                       rng.uniform(-0.5, 0.5, 4), name="level 1")
+    return constraints, level0, level1

@@ -1,0 +1,78 @@
+"""Constraints: equalities, inequalities and bounds, validated and stackable."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wbc import DimensionError, NonFiniteError
+from wbc.solvers import Constraints, QPError
+
+
+def test_blocks_stack_rows_in_order_and_intersect_bounds(rng):
+    n = 4
+    first = Constraints(n, A=rng.normal(size=(2, n)), b=rng.normal(size=2),
+                        lb=np.array([-1.0, -np.inf, 0.0, -2.0]), name="first")
+    second = Constraints(n, G=rng.normal(size=(3, n)), h=rng.normal(size=3),
+                         lb=np.array([-2.0, -5.0, 0.5, -np.inf]),
+                         ub=np.array([1.0, np.inf, 2.0, 3.0]), name="second")
+    third = Constraints(n, A=rng.normal(size=(1, n)), b=rng.normal(size=1),
+                        G=rng.normal(size=(1, n)), h=rng.normal(size=1),
+                        ub=np.array([0.5, 4.0, np.inf, 3.5]), name="third")
+    stacked = Constraints.stack([first, second, third], name="all")
+    np.testing.assert_array_equal(stacked.A, np.vstack([first.A, third.A]))
+    np.testing.assert_array_equal(stacked.b, np.concatenate([first.b, third.b]))
+    np.testing.assert_array_equal(stacked.G, np.vstack([second.G, third.G]))
+    np.testing.assert_array_equal(stacked.h, np.concatenate([second.h, third.h]))
+    np.testing.assert_array_equal(stacked.lb, [-1.0, -5.0, 0.5, -2.0])
+    np.testing.assert_array_equal(stacked.ub, [0.5, 4.0, 2.0, 3.0])
+    assert (stacked.n_eq, stacked.n_ineq, stacked.name) == (3, 4, "all")
+
+
+def test_stack_of_nothing_needs_n():
+    empty = Constraints.stack([], n=3)
+    assert empty.n == 3 and empty.A is None and empty.G is None and empty.lb is None
+    with pytest.raises(QPError, match="no blocks and no n"):
+        Constraints.stack([])
+
+
+def test_stack_rejects_blocks_of_another_size():
+    with pytest.raises(DimensionError, match="constraint block 'small' has n = 2, expected 3"):
+        Constraints.stack([Constraints(3), Constraints(2, name="small")])
+
+
+def test_violation_is_the_largest_residual(rng):
+    n = 3
+    block = Constraints(n, A=np.array([[1.0, 1.0, 0.0]]), b=np.array([1.0]),
+                        G=np.array([[0.0, 0.0, 1.0]]), h=np.array([0.5]),
+                        lb=np.zeros(n), ub=np.ones(n))
+    assert block.violation(np.array([0.5, 0.5, 0.5])) == 0.0
+    assert block.violation(np.array([0.5, 0.8, 0.5])) == pytest.approx(0.3)   # equality
+    assert block.violation(np.array([0.5, 0.5, 0.9])) == pytest.approx(0.4)   # inequality
+    assert block.violation(np.array([1.7, -0.7, 0.0])) == pytest.approx(0.7)  # both bounds
+
+
+def test_errors_name_the_block_and_the_field():
+    with pytest.raises(DimensionError, match=r"constraint block 'contacts': G must have shape \(m, 4\), got \(2, 3\)"):
+        Constraints(4, G=np.zeros((2, 3)), h=np.zeros(2), name="contacts")
+    with pytest.raises(DimensionError, match=r"constraint block 'eom': b must have shape \(2,\), got \(3,\)"):
+        Constraints(4, A=np.zeros((2, 4)), b=np.zeros(3), name="eom")
+    with pytest.raises(QPError, match="constraint block 'eom': A is given without b"):
+        Constraints(4, A=np.zeros((2, 4)), name="eom")
+    with pytest.raises(QPError, match="h is given without G"):
+        Constraints(4, h=np.zeros(2))
+    with pytest.raises(QPError, match="n must be a positive integer"):
+        Constraints(0)
+
+
+def test_infinite_values_are_allowed_only_on_the_free_side_of_a_bound():
+    n = 2
+    Constraints(n, lb=[-np.inf, 0.0], ub=[np.inf, 1.0])
+    with pytest.raises(NonFiniteError, match=r"'limits': lb has 1 non-finite entries \(at 1\)"):
+        Constraints(n, lb=[0.0, np.inf], name="limits")
+    with pytest.raises(NonFiniteError, match="ub has 1 non-finite entries"):
+        Constraints(n, ub=[-np.inf, 1.0])
+    with pytest.raises(NonFiniteError, match="lb has 1 non-finite"):
+        Constraints(n, lb=[np.nan, 0.0])
+    with pytest.raises(NonFiniteError, match="h has 1 non-finite"):
+        Constraints(n, G=np.eye(n), h=[np.inf, 0.0])
