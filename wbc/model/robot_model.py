@@ -103,6 +103,9 @@ class RobotModel:
         self._zero_a = np.zeros(model.nv)
         self._cache: dict = {}
         self._updated = False
+        # scratch data for the computations that must not overwrite ``data`` (kept across updates)
+        self._coriolis_data = model.createData()
+        self._com_drift_data = model.createData()
 
     # --- construction ------------------------------------------------------------------
 
@@ -358,7 +361,7 @@ class RobotModel:
         """CoM acceleration at q̈ = 0: J̇_com q̇ [m/s²], shape (3,)."""
 
         def compute() -> np.ndarray:
-            scratch = self._cache.setdefault("scratch", self.model.createData())
+            scratch = self._com_drift_data
             pin.centerOfMass(self.model, scratch, self._q, self._v, self._zero_a, False)
             return scratch.acom[0].copy()
 
@@ -392,7 +395,7 @@ class RobotModel:
         """Coriolis matrix N(q, q̇) (thesis Eq. 1.39, Pinocchio's C), shape (nv, nv)."""
 
         def compute() -> np.ndarray:
-            scratch = self._cache.setdefault("coriolis_data", self.model.createData())
+            scratch = self._coriolis_data
             return pin.computeCoriolisMatrix(self.model, scratch, self._q, self._v).copy()
 
         return self._cached("N", compute)
