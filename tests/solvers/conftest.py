@@ -14,28 +14,26 @@ BACKENDS = available_backends()
 
 @dataclass(frozen=True)
 class Accuracy:
-    """What a backend reaches at the default ε = 1e-8 (max-norm errors).
+    """What a backend reaches at the default ε = 1e-8 (max-norm errors on x).
 
     Attributes:
         x: error on x of a known-answer QP whose active constraints have multipliers
-            of order one (interior-point backends stop at a duality gap ≈ ε, which
-            leaves errors ≈ ε/multiplier on x; active-set backends are exact).
-        weighted: |x_weighted − x_hierarchical| with weights 1 and 1e-3 (costs 1 and
-            1e-6) at ε = 1e-10: the directions of cost 1e-6 are resolved to ≈ ε/1e-6.
+            of order one: interior-point and proximal backends stop at a duality gap
+            ≈ ε, which leaves errors up to ≈ 1e-7 on x; active-set backends and osqp's
+            polished solution are exact up to rounding.
     """
 
     x: float
-    weighted: float
 
 
 ACCURACY = {
-    "clarabel": Accuracy(x=1e-6, weighted=1e-3),
-    "cvxopt": Accuracy(x=1e-6, weighted=1e-3),
-    "daqp": Accuracy(x=1e-10, weighted=1e-5),
-    "osqp": Accuracy(x=1e-8, weighted=1e-4),
-    "piqp": Accuracy(x=1e-6, weighted=1e-3),
-    "proxqp": Accuracy(x=1e-6, weighted=1e-3),
-    "quadprog": Accuracy(x=1e-10, weighted=1e-5),
+    "clarabel": Accuracy(x=1e-6),
+    "cvxopt": Accuracy(x=1e-6),
+    "daqp": Accuracy(x=1e-10),
+    "osqp": Accuracy(x=1e-8),
+    "piqp": Accuracy(x=1e-6),
+    "proxqp": Accuracy(x=1e-6),
+    "quadprog": Accuracy(x=1e-10),
 }
 
 

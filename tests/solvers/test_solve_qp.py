@@ -79,7 +79,8 @@ def test_infeasible_problem_fails_with_a_status_and_no_point(backend, case):
         solution = solve_qp(problem, SolverSettings(backend))
     assert not solution.success
     assert solution.x is None and solution.status
-    assert solution.primal_residual >= 0.5  # of the returned point, inf when none
+    # of the returned point (inf when none): every point violates these by ≥ 1/3
+    assert solution.primal_residual >= 1.0 / 3.0 - 1e-9
 
 
 def test_crossed_bounds_fail_before_reaching_the_backend(backend, monkeypatch):

@@ -14,7 +14,7 @@ osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
 piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
           eps_duality_gap_abs = eps_duality_gap_rel = ε
 clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
-cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b)            maxiters
+cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e)         maxiters
 daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
           eta_prox = ε / 100 (d)
 quadprog  none: dual active set, exact up to rounding (e)              (none)
@@ -22,13 +22,15 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
 
 (a) polishing solves the KKT system of the ADMM active set; its default 3 refinement
     steps leave errors ≈ 1e-3 when P has a condition number ≈ 1e6 (weights 1 and 1e-3).
-(b) iterative refinement of its KKT solves, without which it stops on a singular KKT
-    matrix a step short of ε = 1e-8 on cascade levels.
+(b) iterative refinement of its KKT solves: without it, cascade levels stop at a gap
+    ≈ 1e-6 on a singular KKT matrix. It may still stop a step short of ε ("unknown");
+    such a point is accepted only if its KKT residuals meet ε (see ``solve_qp``).
 (c) daqp's default; tighter values make it cycle when P is near singular.
 (d) stop of its proximal outer loop (used when P is near singular): the default
     leaves errors ≈ 1 in the directions weighted by ω² ≈ 1e-6.
-(e) its Cholesky factorisation needs P ≻ 0: :func:`~wbc.solvers.solve_qp` adds
-    1e-12 · max diag(P) to the diagonal (see ``DEFINITE_COST_FLOOR``).
+(e) they factorise P unregularised (quadprog's Cholesky needs P ≻ 0, cvxopt's KKT
+    matrix turns singular): :func:`~wbc.solvers.solve_qp` adds 1e-12 · max diag(P)
+    to the diagonal (``wbc.solvers.solve.DEFINITE_COST_FLOOR``).
 
 ε also sets the primal-residual threshold that decides whether a returned point is
 accepted (see :attr:`SolverSettings.max_primal_residual`).

@@ -61,12 +61,13 @@ _REPORT_READERS: dict[str, tuple[Callable[[qpsolvers.Solution], Any], ...]] = {
 }
 
 
-DEFINITE_COST_FLOOR = {"quadprog": 1e-12}
-"""Backends whose Cholesky needs P ≻ 0: smallest diagonal shift, relative to max diag(P).
+DEFINITE_COST_FLOOR = {"cvxopt": 1e-12, "quadprog": 1e-12}
+"""Backends that factorise P without regularising it: diagonal added, relative to max diag(P).
 
-quadprog factorises P; with the regularisation ω0² = 1e-14 of a rank-deficient task
-(the usual case in a cascade) the factorisation fails below ≈ n·eps·‖P‖. The shift
-only fixes the directions no objective constrains (the ones T0 is there for).
+quadprog's Cholesky of P fails, and cvxopt's KKT matrix becomes singular near the
+optimum, when P is only the regularisation ω0² = 1e-14 away from a rank-deficient
+task (the usual case on a cascade level): both need a shift above ≈ n·eps·‖P‖. The
+shift acts, like T0, only on the directions no objective constrains.
 """
 
 

@@ -1,0 +1,71 @@
+"""RowSpace: an independent subset of stacked equality rows (full-rank extraction, §2.2.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbc.solvers import RowSpace, independent_equalities
+
+
+def test_duplicates_combinations_and_zero_rows_are_dropped(rng):
+    n = 6
+    base = rng.normal(size=(3, n))
+    rows = np.vstack([base, base[1], 2.0 * base[0] - 0.5 * base[2], np.zeros(n)])
+    kept = RowSpace(n).add(rows)
+    assert kept.size == 3
+    assert np.linalg.matrix_rank(rows[kept]) == 3
+    assert 5 not in kept  # the zero row
+
+
+def test_blocks_are_checked_against_the_rows_kept_before(rng):
+    n = 7
+    space = RowSpace(n)
+    first = rng.normal(size=(3, n))
+    np.testing.assert_array_equal(space.add(first), [0, 1, 2])
+    second = np.vstack([first[2] - first[0], rng.normal(size=(2, n)), first[1]])
+    kept = space.add(second)
+    np.testing.assert_array_equal(kept, [1, 2])
+    assert space.rank == 5 and not space.is_full
+    assert space.add(rng.normal(size=(4, n))).size == 2  # only n − 5 more fit
+    assert space.is_full and space.add(rng.normal(size=(1, n))).size == 0
+
+
+def test_incremental_and_batch_extraction_span_the_same_rows(rng):
+    n = 9
+    rows = rng.normal(size=(5, n))
+    rows = np.vstack([rows, rows[0] + rows[1], 0.5 * rows[2] - rows[4]])  # rank 5 of 7
+    batch = RowSpace(n)
+    kept_batch = rows[batch.add(rows)]
+    incremental = RowSpace(n)
+    kept_incremental = np.vstack([block[incremental.add(block)]
+                                  for block in (rows[:2], rows[2:6], rows[6:])])
+    assert batch.rank == incremental.rank == 5
+    assert len(kept_batch) == len(kept_incremental) == 5
+    assert np.linalg.matrix_rank(np.vstack([kept_batch, kept_incremental])) == 5
+
+
+def test_tolerance_separates_nearly_dependent_rows(rng):
+    n = 4
+    row = rng.normal(size=n)
+    row /= np.linalg.norm(row)
+    other = rng.normal(size=n)
+    other -= (other @ row) * row
+    other /= np.linalg.norm(other)
+    for sine, kept_rows in ((1e-12, 1), (1e-6, 2)):
+        near = np.sqrt(1.0 - sine**2) * row + sine * other  # at angle ≈ sine from row
+        assert RowSpace(n, tolerance=1e-9).add(np.vstack([row, near])).size == kept_rows
+
+
+def test_independent_equalities_keeps_original_rows_and_counts_the_rest(rng):
+    n = 5
+    A = rng.normal(size=(3, n))
+    A = np.vstack([A, A[0] + A[1]])
+    b = rng.normal(size=3)
+    b = np.append(b, b[0] + b[1])  # consistent
+    kept_A, kept_b, dropped = independent_equalities(A, b)
+    assert dropped == 1 and kept_A.shape == (3, n)
+    for row, value in zip(kept_A, kept_b):
+        index = int(np.flatnonzero(np.all(A == row, axis=1))[0])
+        assert b[index] == value
+    x = np.linalg.lstsq(kept_A, kept_b, rcond=None)[0]
+    np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-12)  # the full system holds
