@@ -19,8 +19,8 @@ class Accuracy:
     Attributes:
         x: error on x of a known-answer QP whose active constraints have multipliers
             of order one: interior-point and proximal backends stop at a duality gap
-            ≈ ε, which leaves errors up to ≈ 1e-7 on x; active-set backends and osqp's
-            polished solution are exact up to rounding.
+            ≈ ε, which leaves errors up to ≈ 1e-7 on x, and so does osqp when its
+            polishing does not apply; active-set backends are exact up to rounding.
     """
 
     x: float
@@ -30,7 +30,7 @@ ACCURACY = {
     "clarabel": Accuracy(x=1e-6),
     "cvxopt": Accuracy(x=1e-6),
     "daqp": Accuracy(x=1e-10),
-    "osqp": Accuracy(x=1e-8),
+    "osqp": Accuracy(x=1e-6),
     "piqp": Accuracy(x=1e-6),
     "proxqp": Accuracy(x=1e-6),
     "quadprog": Accuracy(x=1e-10),
@@ -49,19 +49,22 @@ def orthonormal_rows(rng: np.random.Generator, n: int) -> np.ndarray:
     return q * np.sign(np.diag(r))
 
 
-def two_level_problem(rng: np.random.Generator
-                      ) -> tuple[Constraints, Objective, Objective]:
+def two_level_problem(rng: np.random.Generator) -> tuple[Constraints, Objective, Objective]:
     """Constraints and two conflicting tasks whose rows span ℝⁿ with unit singular values.
 
     One equality, box bounds ±1 (inactive or weakly active), a 3-row level-0 task on
-    orthonormal rows and a 4-row level-1 task that overlaps it: the hierarchical
-    solution is unique and the weighted one is well conditioned in every direction.
+    orthonormal rows and a 5-row level-1 task: 4 rows for the remaining freedom (plus
+    an overlap with level 0) and one row in level 0's span asking something else. The
+    hierarchical solution is unique and the weighted one is well conditioned.
     """
     n = 8
     basis = orthonormal_rows(rng, n)
     constraints = Constraints(n, A=basis[:1], b=np.array([0.3]), lb=-np.ones(n), ub=np.ones(n),
                               name="equality and box")
     level0 = Objective(basis[1:4], rng.uniform(-0.5, 0.5, 3), name="level 0")
-    level1 = Objective(basis[4:8] + 0.5 * rng.normal(size=(4, 3)) @ basis[1:4],
-                       rng.uniform(-0.5, 0.5, 4), name="level 1")
+    level1_rows = np.vstack([basis[4:8] + 0.5 * rng.normal(size=(4, 3)) @ basis[1:4],
+                             (basis[1] + basis[2]) / np.sqrt(2.0)])
+    conflict = (level0.b[0] + level0.b[1]) / np.sqrt(2.0) + 0.5
+    level1 = Objective(level1_rows, np.append(rng.uniform(-0.5, 0.5, 4), conflict),
+                       name="level 1")
     return constraints, level0, level1
