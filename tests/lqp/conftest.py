@@ -1,0 +1,92 @@
+"""Shared fixtures of the controller tests: backends and their tolerances, the standing iCub."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.serial_arm import serial_arm
+from wbc.lqp import PointContact
+from wbc.model import RobotModel
+from wbc.model.icub import FOOT_CONTACTS, root_on_floor
+from wbc.solvers import SolverSettings, available_backends
+
+BACKENDS = available_backends()
+
+#: Solver tolerance used by the tests, per backend (ADMM stalls below 1e-9 on the iCub).
+TOLERANCE = {
+    "clarabel": 1e-10,
+    "cvxopt": 1e-10,
+    "daqp": 1e-10,
+    "osqp": 1e-9,
+    "piqp": 1e-10,
+    "proxqp": 1e-10,
+    "quadprog": 1e-10,
+}
+
+FOOT_POINTS: tuple[str, ...] = (*FOOT_CONTACTS["l_sole"], *FOOT_CONTACTS["r_sole"])
+#: Standing posture within the joint limits (the neutral elbow is below its limit).
+STANDING_JOINTS = {
+    "l_shoulder_roll": 0.4, "r_shoulder_roll": 0.4, "l_elbow": 0.5, "r_elbow": 0.5,
+}
+MU = 1.5
+
+
+def settings(backend: str, tolerance: float | None = None) -> SolverSettings:
+    return SolverSettings(backend=backend, tolerance=tolerance or TOLERANCE[backend])
+
+
+def foot_contacts(npan: int = 8) -> list[PointContact]:
+    """The eight closed foot contacts of the controller (frames of the same names)."""
+    return [PointContact(name, name, mu=MU, npan=npan) for name in FOOT_POINTS]
+
+
+def standing_configuration(model: RobotModel, joints: dict | None = None) -> np.ndarray:
+    return model.configuration(joints={**STANDING_JOINTS, **(joints or {})}, root=root_on_floor())
+
+
+@pytest.fixture
+def fresh_icub() -> RobotModel:
+    """A model of its own (closed-loop tests share it with a world)."""
+    return RobotModel.icub()
+
+
+@pytest.fixture
+def arm() -> RobotModel:
+    return serial_arm(gravity=(0.0, 0.0, 0.0))
+
+
+@pytest.fixture
+def heavy_arm() -> RobotModel:
+    return serial_arm()
+
+
+def exact_solution(problem, cutoff: float = 1e-9) -> np.ndarray:
+    """Oracle: the limit ω0 → 0 of the weighted problem, inequalities ignored.
+
+    Among the minimisers of Σ ω² ‖A x − b‖² subject to the equalities, the one of least
+    norm ‖x‖ (what the regularisation T0 selects): with x0 the least-norm solution of the
+    equalities and Z an orthonormal basis of their null space, x = x0 + Z (E Z)⁺ (f − E x0)
+    by SVD, singular values below ``cutoff``·σ_max dropped. No normal equations are
+    formed, so the accuracy is that of the SVD. Valid when no inequality is active at
+    the optimum (see :func:`strictly_feasible`).
+    """
+    import scipy.linalg
+
+    constraints = problem.constraints
+    objectives = [o for level in problem.levels for o in level if o.weight > 0.0]
+    A, b = constraints.A, constraints.b
+    particular = np.linalg.pinv(A, rcond=1e-10) @ b
+    basis = scipy.linalg.null_space(A, rcond=1e-10)
+    rows = np.vstack([o.weight * o.A for o in objectives]) @ basis
+    rhs = np.concatenate([o.weight * (o.b - o.A @ particular) for o in objectives])
+    return particular + basis @ (np.linalg.pinv(rows, rcond=cutoff) @ rhs)
+
+
+def strictly_feasible(problem, x: np.ndarray, margin: float = 1e-6) -> bool:
+    """No inequality or bound of ``problem`` is active (or violated) at ``x``."""
+    c = problem.constraints
+    inside = True
+    if c.G is not None:
+        inside &= bool(np.all(c.G @ x < c.h - margin))
+    return inside and bool(np.all(x > c.lb + margin)) and bool(np.all(x < c.ub - margin))

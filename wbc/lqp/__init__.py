@@ -1,0 +1,38 @@
+"""The LQP whole-body controller: constraints over X = [q̈, w_c, τ], formalisms,
+problem assembly and :class:`LQPController` (chapter 2).
+"""
+
+from wbc.lqp.anticipation import upper_acceleration_bound
+from wbc.lqp.closures import BilateralClosure
+from wbc.lqp.constraint import Constraint
+from wbc.lqp.contacts import PointContact, friction_cone_facets, friction_cone_generators
+from wbc.lqp.controller import LQPController, default_settings
+from wbc.lqp.decision_vector import DecisionVector
+from wbc.lqp.dynamics import EquationOfMotion
+from wbc.lqp.formalism import ActionFormalism, Formalism, FullFormalism, make_formalism
+from wbc.lqp.limits import JointLimits, TorqueLimits, TorqueRateLimit
+from wbc.lqp.problem import LQPProblem, ProblemBuilder
+from wbc.lqp.solution import ControlSolution
+
+__all__ = [
+    "ActionFormalism",
+    "BilateralClosure",
+    "Constraint",
+    "ControlSolution",
+    "DecisionVector",
+    "EquationOfMotion",
+    "Formalism",
+    "FullFormalism",
+    "JointLimits",
+    "LQPController",
+    "LQPProblem",
+    "PointContact",
+    "ProblemBuilder",
+    "TorqueLimits",
+    "TorqueRateLimit",
+    "default_settings",
+    "friction_cone_facets",
+    "friction_cone_generators",
+    "make_formalism",
+    "upper_acceleration_bound",
+]
