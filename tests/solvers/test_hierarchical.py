@@ -120,7 +120,7 @@ def test_failed_lower_level_keeps_the_solution_above(monkeypatch, rng):
     levels = [[Objective(E0, f0)], [Objective(E1, f1)], [Objective(np.eye(9), np.zeros(9))]]
     settings = SolverSettings("daqp")
     level0 = HierarchicalStrategy().solve(levels[:1], constraints, settings)
-    real_solve = hierarchical_module.solve_qp
+    real_solve = hierarchical_module.solve_checked_qp
     calls = []
 
     def fail_second_level(problem, settings, initvals=None):
@@ -131,7 +131,7 @@ def test_failed_lower_level_keeps_the_solution_above(monkeypatch, rng):
                             solve_time=1e-4, backend=settings.backend, iterations=7)
         return real_solve(problem, settings, initvals)
 
-    monkeypatch.setattr(hierarchical_module, "solve_qp", fail_second_level)
+    monkeypatch.setattr(hierarchical_module, "solve_checked_qp", fail_second_level)
     solution = HierarchicalStrategy().solve(levels, constraints, settings)
     assert not solution.success and solution.failed_level == 1 and len(calls) == 2
     assert "level 1 failed: maximum iterations reached; x solves levels 0" in solution.status
@@ -157,13 +157,13 @@ def test_warm_start_reuses_each_level_previous_solution(backend, rng, monkeypatc
     settings = SolverSettings(backend)
     first = strategy.solve(levels, constraints, settings)
     guesses = []
-    real_solve = hierarchical_module.solve_qp
+    real_solve = hierarchical_module.solve_checked_qp
 
     def spy(problem, settings, initvals=None):
         guesses.append(initvals)
         return real_solve(problem, settings, initvals)
 
-    monkeypatch.setattr(hierarchical_module, "solve_qp", spy)
+    monkeypatch.setattr(hierarchical_module, "solve_checked_qp", spy)
     second = strategy.solve(levels, constraints, settings)
     assert first.success and second.success
     np.testing.assert_allclose(second.x, first.x, rtol=0, atol=10 * ACCURACY[backend].x)

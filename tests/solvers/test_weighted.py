@@ -104,13 +104,13 @@ def test_warm_start_gives_the_same_solution(backend, rng, monkeypatch):
     settings = SolverSettings(backend)
     cold = strategy.solve(levels, constraints, settings)
     guesses = []
-    real_solve = weighted_module.solve_qp
+    real_solve = weighted_module.solve_checked_qp
 
     def spy(problem, settings, initvals=None):
         guesses.append(initvals)
         return real_solve(problem, settings, initvals)
 
-    monkeypatch.setattr(weighted_module, "solve_qp", spy)
+    monkeypatch.setattr(weighted_module, "solve_checked_qp", spy)
     warm = strategy.solve(levels, constraints, settings)
     assert cold.success and warm.success
     np.testing.assert_allclose(warm.x, cold.x, rtol=0, atol=10 * ACCURACY[backend].x)

@@ -11,10 +11,23 @@ a new block is O(m_new · n · rank) instead of refactorising the whole stack.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
+from scipy.linalg.lapack import dgeqp3, dorgqr
 
 DEFAULT_RANK_TOLERANCE = 1e-9
 """Sine of the angle below which a row is taken as dependent on the kept rows."""
+
+
+def _pivoted_rank(directions: np.ndarray, tolerance: float, limit: int
+                  ) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """Column-pivoted QR of directionsᵀ: (independent count ≤ limit, pivots, factors, tau).
+
+    Calls LAPACK's dgeqp3 directly: the scipy wrapper costs twice as much at this size.
+    """
+    factors, pivots, tau, _, info = dgeqp3(np.asfortranarray(directions.T))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeqp3 failed with info = {info}")
+    count = int(np.count_nonzero(np.abs(np.diagonal(factors)) > tolerance))
+    return min(count, limit), pivots - 1, factors, tau  # LAPACK pivots are 1-based
 
 
 class RowSpace:
@@ -66,14 +79,14 @@ class RowSpace:
             # twice is enough: classical Gram-Schmidt re-orthogonalised once
             directions = directions - (directions @ basis) @ basis.T
             directions = directions - (directions @ basis) @ basis.T
-        q, r, pivots = scipy.linalg.qr(directions.T, mode="economic", pivoting=True,
-                                       check_finite=False)
-        diagonal = np.abs(np.diag(r))
-        count = int(np.count_nonzero(diagonal > self.tolerance))
-        count = min(count, self.n - self.rank)
+        count, pivots, factors, tau = _pivoted_rank(directions, self.tolerance,
+                                                    self.n - self.rank)
         if count == 0:
             return np.zeros(0, dtype=int)
-        self._basis = np.hstack([basis, q[:, :count]])
+        q, _, info = dorgqr(factors[:, :count], tau[:count])
+        if info != 0:
+            raise np.linalg.LinAlgError(f"dorgqr failed with info = {info}")
+        self._basis = np.hstack([basis, q])
         return np.sort(nonzero[pivots[:count]])
 
 
@@ -85,5 +98,12 @@ def independent_equalities(A: np.ndarray, b: np.ndarray,
     Dropping a row keeps the solution set only if the row is consistent with the kept
     ones; callers check the full system's residual afterwards.
     """
-    kept = RowSpace(A.shape[1], tolerance).add(A)
+    norms = np.linalg.norm(A, axis=1)
+    nonzero = np.flatnonzero(norms > 0.0)
+    if nonzero.size == 0:
+        return A[:0], b[:0], A.shape[0]
+    count, pivots, _, _ = _pivoted_rank(A[nonzero] / norms[nonzero, None], tolerance, A.shape[1])
+    if count == A.shape[0]:
+        return A, b, 0
+    kept = np.sort(nonzero[pivots[:count]])
     return A[kept], b[kept], A.shape[0] - kept.size

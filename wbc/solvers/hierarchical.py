@@ -28,7 +28,7 @@ from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
-from wbc.solvers.solve import solve_qp
+from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
@@ -87,7 +87,7 @@ class HierarchicalStrategy(Strategy):
                 continue
             P, q = cost_matrices(stages[i], n, self.regularization)
             problem = make_problem(P, q, equalities, rhs, c.G, c.h, c.lb, c.ub)
-            result = solve_qp(problem, settings, self._initial_guess(i, n, settings))
+            result = solve_checked_qp(problem, settings, self._initial_guess(i, n, settings))
             if result.success:
                 violation, rejection = check_against_constraints(constraints, result.x, settings)
                 if rejection is not None:

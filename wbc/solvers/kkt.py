@@ -39,7 +39,11 @@ class KKTResiduals:
 
 
 def _norm(vector: np.ndarray) -> float:
-    return float(np.max(np.abs(vector), initial=0.0))
+    return float(np.abs(vector).max()) if vector.size else 0.0
+
+
+def _positive_part_max(vector: np.ndarray) -> float:
+    return max(float(vector.max()), 0.0) if vector.size else 0.0
 
 
 def primal_residual(problem: qpsolvers.Problem, x: np.ndarray) -> tuple[float, float]:
@@ -51,21 +55,21 @@ def primal_residual(problem: qpsolvers.Problem, x: np.ndarray) -> tuple[float, f
         scale = max(scale, _norm(Ax), _norm(problem.b))
     if problem.G is not None:
         Gx = problem.G @ x
-        residual = max(residual, float(np.max(Gx - problem.h, initial=0.0)))
+        residual = max(residual, _positive_part_max(Gx - problem.h))
         scale = max(scale, _norm(Gx), _norm(problem.h))
     if problem.lb is not None:
-        residual = max(residual, float(np.max(problem.lb - x, initial=0.0)))
+        residual = max(residual, _positive_part_max(problem.lb - x))
     if problem.ub is not None:
-        residual = max(residual, float(np.max(x - problem.ub, initial=0.0)))
+        residual = max(residual, _positive_part_max(x - problem.ub))
     return residual, scale
 
 
-def _bound_term(bound: np.ndarray, multiplier: np.ndarray) -> tuple[float, bool]:
-    """Σ bound_i · multiplier_i over the finite bounds; False if an infinite bound has one."""
+def _bound_terms(bound: np.ndarray, multiplier: np.ndarray) -> tuple[float, float]:
+    """(Σ bound_i · multiplier_i over finite bounds, largest multiplier on an infinite one)."""
     finite = np.isfinite(bound)
-    if np.any(multiplier[~finite] != 0.0):
-        return np.inf, False
-    return float(bound[finite] @ multiplier[finite]), True
+    if finite.all():
+        return float(bound @ multiplier), 0.0
+    return float(bound[finite] @ multiplier[finite]), _norm(multiplier[~finite])
 
 
 def kkt_residuals(problem: qpsolvers.Problem, x: np.ndarray, y: np.ndarray | None,
@@ -86,31 +90,32 @@ def kkt_residuals(problem: qpsolvers.Problem, x: np.ndarray, y: np.ndarray | Non
     gap_terms = [float(x @ Px), float(problem.q @ x)]
     sign_violation = 0.0
     if problem.A is not None:
-        ATy = problem.A.T @ y
+        ATy = y @ problem.A
         stationarity += ATy
         dual_scale = max(dual_scale, _norm(ATy))
         gap_terms.append(float(problem.b @ y))
     if problem.G is not None:
-        GTz = problem.G.T @ z
+        GTz = z @ problem.G
         stationarity += GTz
         dual_scale = max(dual_scale, _norm(GTz))
         gap_terms.append(float(problem.h @ z))
-        sign_violation = max(sign_violation, float(np.max(-z, initial=0.0)))
+        sign_violation = max(sign_violation, _positive_part_max(-z))
     if has_box:
         stationarity += z_box
         dual_scale = max(dual_scale, _norm(z_box))
-        lower = np.minimum(z_box, 0.0)
-        upper = np.maximum(z_box, 0.0)
-        lb = problem.lb if problem.lb is not None else np.full(n, -np.inf)
-        ub = problem.ub if problem.ub is not None else np.full(n, np.inf)
-        for bound, multiplier in ((lb, lower), (ub, upper)):
-            term, valid = _bound_term(bound, multiplier)
-            if not valid:
-                # a multiplier on an absent bound is a dual-feasibility violation
-                sign_violation = max(sign_violation, _norm(multiplier[~np.isfinite(bound)]))
-                multiplier = np.where(np.isfinite(bound), multiplier, 0.0)
-                term, _ = _bound_term(bound, multiplier)
+        # a multiplier on an absent (infinite) bound violates dual feasibility
+        if problem.lb is not None:
+            term, stray = _bound_terms(problem.lb, np.minimum(z_box, 0.0))
             gap_terms.append(term)
+            sign_violation = max(sign_violation, stray)
+        else:
+            sign_violation = max(sign_violation, _positive_part_max(-z_box))
+        if problem.ub is not None:
+            term, stray = _bound_terms(problem.ub, np.maximum(z_box, 0.0))
+            gap_terms.append(term)
+            sign_violation = max(sign_violation, stray)
+        else:
+            sign_violation = max(sign_violation, _positive_part_max(z_box))
     dual = max(_norm(stationarity), sign_violation)
     gap = abs(sum(gap_terms))
     return KKTResiduals(primal=primal, dual=dual, gap=gap, primal_scale=primal_scale,

@@ -131,10 +131,12 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
 
     The backend's options come from ``settings`` (tolerance mapping, iteration limit,
     raw options). ``initvals`` is passed only when ``settings.warm_start`` and the
-    backend uses an initial guess. The solution is accepted (``success``) when the
-    backend reports it optimal, x is finite and its primal residual is below
-    ``settings.primal_threshold``. A failed or infeasible solve never raises: it returns
-    ``success=False`` with the reason in ``status``.
+    backend uses an initial guess. The solution is accepted (``success``) when x is
+    finite, its primal residual is below ``settings.primal_threshold`` and either the
+    backend reports it optimal or, when it stopped short (cvxopt's "unknown", osqp's
+    "solved inaccurate", ...), its KKT residuals (:mod:`wbc.solvers.kkt`) meet the
+    tolerance. A failed or infeasible solve never raises: it returns ``success=False``
+    with the reason in ``status``.
 
     Raises:
         DimensionError, NonFiniteError: malformed problem data.
@@ -143,13 +145,20 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
     if not isinstance(settings, SolverSettings):
         raise QPError(f"settings must be SolverSettings, got {type(settings).__name__}")
     n = check_problem(problem)
+    if initvals is not None and settings.uses_warm_start:
+        initvals = as_vector(initvals, "solve_qp", "initvals", n)
+    return solve_checked_qp(problem, settings, initvals)
+
+
+def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
+                     initvals: np.ndarray | None = None) -> Solution:
+    """:func:`solve_qp` for a problem already known to be well formed (built from checked blocks)."""
+    n = problem.q.size
     if problem.lb is not None and problem.ub is not None:
         crossed = np.flatnonzero(problem.lb > problem.ub)
         if crossed.size:
             return _failure(settings, f"infeasible: lb > ub for variables {crossed[:10].tolist()}")
-    guess = None
-    if initvals is not None and settings.uses_warm_start:
-        guess = as_vector(initvals, "solve_qp", "initvals", n)
+    guess = initvals if settings.uses_warm_start else None
     backend = settings.backend
     backend_problem = problem
     if backend in DEFINITE_COST_FLOOR:
@@ -183,8 +192,9 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
         return _failure(settings, f"{backend}: {status}" if not result.found else
                         f"{backend} reported {status} but returned no finite x",
                         solve_time, iterations)
-    residual, scale = primal_residual(problem, x)
     kkt = kkt_residuals(problem, x, _array(result.y), _array(result.z), _array(result.z_box))
+    residual, scale = ((kkt.primal, kkt.primal_scale) if kkt is not None
+                       else primal_residual(problem, x))
     if not result.found:
         # Not certified by the backend (e.g. cvxopt stopping on a singular KKT matrix
         # one step short of ε): accept the point only if its KKT residuals prove it.

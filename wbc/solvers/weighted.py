@@ -9,7 +9,7 @@ from wbc.solvers.constraints import Constraints
 from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, independent_equalities
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
-from wbc.solvers.solve import solve_qp
+from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
@@ -48,7 +48,7 @@ class WeightedStrategy(Strategy):
         if A is not None and self.remove_dependent_equalities:
             A, b, dropped = independent_equalities(A, b, self.rank_tolerance)
         problem = make_problem(P, q, A, b, c.G, c.h, c.lb, c.ub)
-        result = solve_qp(problem, settings, self._initial_guess(0, n, settings))
+        result = solve_checked_qp(problem, settings, self._initial_guess(0, n, settings))
         if result.success and dropped:
             violation, reason = check_against_constraints(constraints, result.x, settings)
             result = dataclasses.replace(result, primal_residual=violation)
