@@ -53,9 +53,11 @@ def test_violation_is_the_largest_residual(rng):
 
 
 def test_errors_name_the_block_and_the_field():
-    with pytest.raises(DimensionError, match=r"constraint block 'contacts': G must have shape \(m, 4\), got \(2, 3\)"):
+    with pytest.raises(DimensionError, match=r"constraint block 'contacts': G must have shape "
+                                             r"\(m, 4\), got \(2, 3\)"):
         Constraints(4, G=np.zeros((2, 3)), h=np.zeros(2), name="contacts")
-    with pytest.raises(DimensionError, match=r"constraint block 'eom': b must have shape \(2,\), got \(3,\)"):
+    with pytest.raises(DimensionError,
+                       match=r"constraint block 'eom': b must have shape \(2,\), got \(3,\)"):
         Constraints(4, A=np.zeros((2, 4)), b=np.zeros(3), name="eom")
     with pytest.raises(QPError, match="constraint block 'eom': A is given without b"):
         Constraints(4, A=np.zeros((2, 4)), name="eom")

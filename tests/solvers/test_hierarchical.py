@@ -38,7 +38,8 @@ def equality_problem(rng, n=9):
 def test_level1_is_optimal_in_the_null_space_of_level0(backend, rng):
     A, b, E0, f0, E1, f1 = equality_problem(rng)
     solution = HierarchicalStrategy().solve(
-        [[Objective(E0, f0)], [Objective(E1, f1)]], Constraints(9, A=A, b=b), SolverSettings(backend))
+        [[Objective(E0, f0)], [Objective(E1, f1)]], Constraints(9, A=A, b=b),
+        SolverSettings(backend))
     assert solution.success, solution.status
     np.testing.assert_allclose(solution.x, lexicographic_solution(A, b, E0, f0, E1, f1),
                                rtol=0, atol=100 * ACCURACY[backend].x)
@@ -91,7 +92,8 @@ def test_rank_deficient_stack_works_on_every_backend(backend, rng):
     f1 = rng.normal(size=6)
     posture = Objective(np.eye(n), rng.normal(size=n), weight=0.5, name="posture")
     levels = [[Objective(E0, f0, name="task")], [Objective(E1, f1, name="redundant")], [posture]]
-    solution = HierarchicalStrategy().solve(levels, Constraints(n, A=A, b=b), SolverSettings(backend))
+    solution = HierarchicalStrategy().solve(levels, Constraints(n, A=A, b=b),
+                                            SolverSettings(backend))
     assert solution.success, solution.status
     assert [(s.equality_rows, s.dropped_rows) for s in solution.levels] == [(2, 1), (5, 0), (7, 4)]
     assert np.abs(E0 @ solution.x - f0).max() <= 1e-8          # level 0 untouched

@@ -25,7 +25,8 @@ def test_integer_weight_and_lists_are_accepted_as_floats():
 
 
 def test_shape_errors_name_the_objective_and_the_field():
-    with pytest.raises(DimensionError, match=r"objective 'com': b must have shape \(3,\), got \(2,\)"):
+    with pytest.raises(DimensionError,
+                       match=r"objective 'com': b must have shape \(3,\), got \(2,\)"):
         Objective(np.zeros((3, 5)), np.zeros(2), name="com")
     with pytest.raises(DimensionError, match=r"objective 'com': A must have shape \(m, n\)"):
         Objective(np.zeros(5), np.zeros(1), name="com")
@@ -34,7 +35,8 @@ def test_shape_errors_name_the_objective_and_the_field():
 def test_non_finite_data_is_rejected_with_its_position():
     A = np.ones((2, 3))
     A[1, 2] = np.nan
-    with pytest.raises(NonFiniteError, match=r"objective 'posture': A has 1 non-finite entries \(at \(1, 2\)\)"):
+    with pytest.raises(NonFiniteError,
+                       match=r"objective 'posture': A has 1 non-finite entries \(at \(1, 2\)\)"):
         Objective(A, np.zeros(2), name="posture")
     with pytest.raises(NonFiniteError, match=r"b has 1 non-finite entries \(at 0\)"):
         Objective(np.ones((2, 3)), [np.inf, 0.0])

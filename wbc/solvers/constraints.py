@@ -46,7 +46,8 @@ class Constraints:
         for matrix_name, vector_name in (("A", "b"), ("G", "h")):
             matrix, vector = getattr(self, matrix_name), getattr(self, vector_name)
             if (matrix is None) != (vector is None):
-                given, missing = (matrix_name, vector_name) if vector is None else (vector_name, matrix_name)
+                given, missing = ((matrix_name, vector_name) if vector is None
+                                  else (vector_name, matrix_name))
                 raise QPError(f"{owner}: {given} is given without {missing}")
             if matrix is None:
                 continue
@@ -105,7 +106,8 @@ class Constraints:
         n = blocks[0].n if n is None else n
         for block in blocks:
             if not isinstance(block, Constraints):
-                raise QPError(f"Constraints.stack: expected Constraints, got {type(block).__name__}")
+                raise QPError(f"Constraints.stack: expected Constraints, "
+                              f"got {type(block).__name__}")
             if block.n != n:
                 raise DimensionError(f"Constraints.stack: {block.label} has n = {block.n}, "
                                      f"expected {n}")

@@ -69,10 +69,11 @@ class HierarchicalStrategy(Strategy):
         if c.A is not None:
             kept = space.add(c.A)
             equalities, rhs, dropped = c.A[kept], c.b[kept], c.n_eq - kept.size
-        solvable = [i for i, level in enumerate(checked) if _level_rows(level, n).shape[0]]
+        stages = checked or [[]]
+        level_rows = [_level_rows(level, n) for level in stages]
+        solvable = [i for i, rows in enumerate(level_rows) if rows.shape[0]]
         if not solvable:  # nothing to optimise but T0: one QP over the constraints
             solvable = [0]
-        stages = checked or [[]]
         x: np.ndarray | None = None
         last: Solution | None = None
         statistics: list[LevelStatistics] = []
@@ -104,7 +105,7 @@ class HierarchicalStrategy(Strategy):
                 break
             x = result.x
             self._remember(i, x)
-            rows = _level_rows(stages[i], n)
+            rows = level_rows[i]
             kept = space.add(rows)
             dropped = rows.shape[0] - kept.size
             equalities = np.vstack([equalities, rows[kept]])

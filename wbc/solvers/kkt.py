@@ -1,4 +1,4 @@
-"""Optimality residuals of a QP point: primal, dual and complementarity (KKT conditions, §2.2.2-2.2.3).
+"""Optimality residuals of a QP point: primal, dual, complementarity (KKT, §2.2.2-2.2.3).
 
 For min ½ xᵀPx + qᵀx s.t. A x = b, G x ≤ h, lb ≤ x ≤ ub with multipliers y (free),
 z ≥ 0 and z_box (negative on an active lower bound, positive on an active upper one):

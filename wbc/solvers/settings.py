@@ -73,7 +73,8 @@ def _cvxopt(tolerance: float) -> dict[str, Any]:
 
 
 def _daqp(tolerance: float) -> dict[str, Any]:
-    return {"primal_tol": tolerance, "dual_tol": min(tolerance, 1e-12), "eta_prox": 1e-2 * tolerance}
+    return {"primal_tol": tolerance, "dual_tol": min(tolerance, 1e-12),
+            "eta_prox": 1e-2 * tolerance}
 
 
 def _quadprog(tolerance: float) -> dict[str, Any]:

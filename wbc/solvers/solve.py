@@ -84,6 +84,8 @@ def check_problem(problem: qpsolvers.Problem) -> int:
     """Number of variables of ``problem``; raise if a shape is wrong or a value not finite."""
     if not isinstance(problem, qpsolvers.Problem):
         raise QPError(f"solve_qp expects a qpsolvers.Problem, got {type(problem).__name__}")
+    if problem.has_sparse:
+        raise QPError("QP: dense matrices expected (P, G and A of wbc's QPs are numpy arrays)")
     q = np.asarray(problem.q)
     if q.ndim != 1:
         raise DimensionError(f"QP: q must be a vector, got shape {q.shape}")
@@ -152,7 +154,7 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
 
 def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
                      initvals: np.ndarray | None = None) -> Solution:
-    """:func:`solve_qp` for a problem already known to be well formed (built from checked blocks)."""
+    """:func:`solve_qp` for a problem known to be well formed (built from checked blocks)."""
     n = problem.q.size
     if problem.lb is not None and problem.ub is not None:
         crossed = np.flatnonzero(problem.lb > problem.ub)

@@ -96,7 +96,10 @@ class Strategy:
     def __init__(self, regularization: float = DEFAULT_REGULARIZATION,
                  rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
         self.regularization = check_regularization(regularization)
-        tolerance = float(rank_tolerance)
+        try:
+            tolerance = float(rank_tolerance)
+        except (TypeError, ValueError) as exc:
+            raise QPError(f"rank_tolerance must be a number, got {rank_tolerance!r}") from exc
         if not 0.0 < tolerance < 1.0:
             raise QPError(f"rank_tolerance must be in (0, 1), got {rank_tolerance!r}")
         self.rank_tolerance = tolerance
