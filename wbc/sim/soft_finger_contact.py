@@ -24,9 +24,9 @@ Local solve (Algorithm 1, one call per Gauss-Seidel sweep), from the velocity t�
 without this contact's force: no force if t⁰_n ≥ −d/dt; otherwise the sticking
 force w = Ȳ[k, k]⁻¹ (t* − t⁰) with t* = (0, 0, −d/dt, 0); if it leaves the friction
 bounds, the sliding force: the saturated components are μ f_n ê (ê opposite to the
-slip, found by a few fixed-point updates) and μ r f_n (opposite to the spin), and
-f_n with the remaining components solve v_n = −d/dt and zero velocity on the
-unsaturated rows. The contact is active when d < ``proximity``.
+resulting slip: maximal dissipation, :func:`tangential_friction`) and ±μ r f_n
+(opposite to the spin), the unsaturated ones stick, and f_n gives v_n = −d/dt
+exactly (:meth:`SoftFingerContact._sliding_force`). The contact is active when d < ``proximity``.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ from wbc.sim.constraint import Constraint, inverse_or_pseudo_inverse
 #: Approach speed [m/s] above which a contact farther than ``proximity`` may be missed.
 MAX_APPROACH_SPEED = 20.0
 #: Cap on the inner iterations (tangential, torsional, normal) of one sliding solve.
-SLIDING_INNER_ITERATIONS = 20
+SLIDING_INNER_ITERATIONS = 8
 
 
 def tangential_friction(admittance: np.ndarray, velocity: np.ndarray, bound: float) -> tuple[float, float]:
@@ -63,6 +63,8 @@ def tangential_friction(admittance: np.ndarray, velocity: np.ndarray, bound: flo
     """
     a, b, c, d = float(admittance[0, 0]), float(admittance[0, 1]), float(admittance[1, 0]), float(admittance[1, 1])
     cx, cy = float(velocity[0]), float(velocity[1])
+    regularisation = 1e-12 * (abs(a) + abs(d)) + 1e-300  # an immobile direction gets no force
+    a, d = a + regularisation, d + regularisation
 
     def force(lam: float) -> tuple[float, float]:
         det = (a + lam) * (d + lam) - b * c
@@ -86,7 +88,7 @@ def tangential_friction(admittance: np.ndarray, velocity: np.ndarray, bound: flo
     for _ in range(60):
         lam = (low * gap_high - high * gap_low) / (gap_high - gap_low)
         value = gap(lam)
-        if abs(value) * bound < 1e-13 or high - low < 1e-15 * high:
+        if abs(value) * bound < 1e-10 or high - low < 1e-15 * high:
             break
         if value < 0.0:
             low, gap_low = lam, value
@@ -233,7 +235,10 @@ class SoftFingerContact(Constraint):
         """
         y = admittance
         rhs = self._target - free  # velocity change each row must get
-        torsion = self.rows == 4
+        if not y[2, 2] > 0.0:
+            self.status = SEPARATING  # the normal row cannot move: nothing to push
+            return np.zeros(self.rows)
+        torsion = self.rows == 4 and y[3, 3] > 1e-12 * y[2, 2]  # no moment on an immobile spin
         fn = stick[2] if stick[2] > 0.0 else rhs[2] / y[2, 2]
         moment = 0.0
         ft1 = ft2 = 0.0
@@ -249,14 +254,29 @@ class SoftFingerContact(Constraint):
                 moment = min(max(moment, -bound), bound)
             previous = fn
             fn = (rhs[2] - y[2, 0] * ft1 - y[2, 1] * ft2 - (y[2, 3] * moment if torsion else 0.0)) / y[2, 2]
-            if abs(fn - previous) <= 1e-12 * (1.0 + abs(fn)):
+            if abs(fn - previous) <= 1e-9 * abs(fn):
                 break
+        # the last pass, exactly: saturated components proportional to f_n, v_n = −d/dt
+        tangent_bound, torsion_bound = self.mu * previous, self.mu * self.torsion_radius * previous
+        tangent_saturated = math.hypot(ft1, ft2) >= tangent_bound * (1.0 - 1e-9) and tangent_bound > 0.0
+        torsion_saturated = torsion and abs(moment) >= torsion_bound * (1.0 - 1e-9) and torsion_bound > 0.0
+        fixed, per_fn = np.zeros(self.rows), np.zeros(self.rows)
+        if tangent_saturated:
+            per_fn[:2] = ft1 / previous, ft2 / previous
+        else:
+            fixed[:2] = ft1, ft2
+        if torsion:
+            if torsion_saturated:
+                per_fn[3] = moment / previous
+            else:
+                fixed[3] = moment
+        per_fn[2] = 1.0
+        mobility = float(y[2] @ per_fn)
+        fn = (rhs[2] - y[2] @ fixed) / mobility if mobility > 0.0 else 0.0
         if not fn > 0.0:
             self.status = SEPARATING
             return np.zeros(self.rows)
-        scale = min(1.0, self.mu * fn / max(math.hypot(ft1, ft2), 1e-300))  # the last f_n's cone
-        force = np.array([ft1 * scale, ft2 * scale, fn, moment][: self.rows])
-        return force
+        return fixed + per_fn * fn
 
     def end_solve(self) -> None:
         self._force_world = self._rotation @ self._w[:3]
