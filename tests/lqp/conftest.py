@@ -90,3 +90,49 @@ def strictly_feasible(problem, x: np.ndarray, margin: float = 1e-6) -> bool:
     if c.G is not None:
         inside &= bool(np.all(c.G @ x < c.h - margin))
     return inside and bool(np.all(x > c.lb + margin)) and bool(np.all(x < c.ub - margin))
+
+
+def standing_world(model: RobotModel, controller, q: np.ndarray):
+    """A world with gravity, the controller and eight soft-finger foot contacts (μ = 1.5)."""
+    from wbc.sim import Plane, Point, TorqueController, WeightController, World
+
+    world = World(model, q=q)
+    world.add_controller(WeightController())
+    adapter = world.add_controller(TorqueController(controller))
+    floor = Plane("floor", "universe")
+    contacts = [world.add_contact(Point(name, name), floor, mu=MU, name=name) for name in FOOT_POINTS]
+    return world, adapter, contacts
+
+
+def run_standing(model: RobotModel, backend: str, dt: float, duration: float, **controller_options):
+    """Simulate the standing iCub (thesis appendix B.2.1) and measure the acceptance figures.
+
+    Returns a dict: largest pelvis (root) and CoM displacement [m], largest relative
+    error of Σ f_z to the weight, largest horizontal slide of a foot point [m], largest
+    |τ|/τ_max, number of failed QPs, lowest root height [m].
+    """
+    from wbc.lqp import LQPController
+    from wbc.tasks import JointTask
+
+    q0 = standing_configuration(model)
+    controller = LQPController(model, [JointTask("posture", kp=10.0, weight=1.0)], foot_contacts(),
+                               settings=SolverSettings(backend=backend), dt=dt, **controller_options)
+    world, adapter, contacts = standing_world(model, controller, q0)
+    model.update(q0, np.zeros(model.nv))
+    com0 = model.com()
+    points0 = np.array([model.frame_position(name) for name in FOOT_POINTS])
+    weight = model.total_mass * 9.81
+    figures = dict(pelvis=0.0, com=0.0, weight_error=0.0, slide=0.0, torque_ratio=0.0, lowest_root=np.inf)
+    for _ in range(int(round(duration / dt))):
+        world.step(dt)
+        model.update(world.q, world.v)
+        points = np.array([model.frame_position(name) for name in FOOT_POINTS])
+        vertical = sum(contact.force[2] for contact in contacts)
+        figures["pelvis"] = max(figures["pelvis"], float(np.linalg.norm(world.q[:3] - q0[:3])))
+        figures["com"] = max(figures["com"], float(np.linalg.norm(model.com() - com0)))
+        figures["weight_error"] = max(figures["weight_error"], abs(vertical / weight - 1.0))
+        figures["slide"] = max(figures["slide"], float(np.max(np.linalg.norm((points - points0)[:, :2], axis=1))))
+        figures["torque_ratio"] = max(figures["torque_ratio"], float(np.max(np.abs(adapter.tau) / model.tau_max)))
+        figures["lowest_root"] = min(figures["lowest_root"], float(world.q[2]))
+    figures["failures"] = controller.failure_count
+    return figures

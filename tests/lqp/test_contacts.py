@@ -58,11 +58,32 @@ def test_closed_contact_rows_follow_eq_2_10(icub):
     contact.write_equalities(icub, layout, A, b)
     np.testing.assert_array_equal(A[:, :icub.nv], icub.frame_jacobian("lf1")[:3])
     assert np.all(A[:, icub.nv:] == 0.0)
-    np.testing.assert_array_equal(b, -icub.frame_drift("lf1")[:3])
+    velocity = icub.frame_velocity("lf1")
+    np.testing.assert_allclose(b, -(icub.frame_drift("lf1")[:3] - np.cross(velocity[3:], velocity[:3])))
     G, h = np.zeros((8, layout.size)), np.zeros(8)
     contact.write_inequalities(icub, layout, G, h)
     np.testing.assert_array_equal(G[:, layout.wrench("lf1")], friction_cone_facets(0.8, np.array([0, 0, 1.0])))
     assert np.all(h == 0.0)
+
+
+def test_contact_rows_of_a_rotating_foot_stay_consistent(icub):
+    """The four points of a spinning foot: spatial drifts are one rigid field (rank 6)."""
+    q = standing_configuration(icub)
+    v = np.zeros(icub.nv)
+    v[3:6] = [0.3, -0.2, 0.5]  # the whole robot (feet included) spins
+    icub.update(q, v)
+    contacts = [PointContact(n, n) for n in ("lf1", "lf2", "lf3", "lf4")]
+    layout = DecisionVector(icub, contacts)
+    A, b = np.zeros((12, layout.size)), np.zeros(12)
+    for i, contact in enumerate(contacts):
+        contact.write_equalities(icub, layout, A[3 * i:3 * i + 3], b[3 * i:3 * i + 3])
+    jacobian = A[:, :icub.nv]
+    solution = np.linalg.lstsq(jacobian, b, rcond=None)[0]
+    assert np.linalg.matrix_rank(jacobian, tol=1e-9) == 6
+    assert np.max(np.abs(jacobian @ solution - b)) < 1e-12  # consistent
+    classical = -np.concatenate([icub.frame_drift(c.frame)[:3] for c in contacts])
+    residual = jacobian @ np.linalg.lstsq(jacobian, classical, rcond=None)[0] - classical
+    assert np.max(np.abs(residual)) > 1e-4  # what the classical drift would ask
 
 
 def test_open_contact_keeps_its_columns_with_zero_force(icub):

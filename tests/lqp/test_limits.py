@@ -23,8 +23,12 @@ def test_horizon_prediction_is_the_tightest_bound_over_the_horizon():
     np.testing.assert_allclose(bound[:4], brute[:4], rtol=1e-6)
     # stopping bound −ṙ²/(2g) when the stop point s* = 2g/r is inside the horizon
     assert bound[1] == pytest.approx(-(2.0**2) / (2 * 0.05))
-    # behind the limit: Eq. 2.5 at the horizon brings the coordinate back
-    assert bound[4] == pytest.approx(2 * (-0.01 - 0.1 * 0.5) / 0.01)
+    # behind the limit: the one-step return, at most a_r beyond Eq. 2.5 at the horizon
+    at_horizon, at_step = 2 * (-0.01 - 0.1 * 0.5) / 0.1**2, 2 * (-0.01 - 0.01 * 0.5) / 0.01**2
+    assert bound[4] == pytest.approx(at_step)
+    recovering = upper_acceleration_bound(gap, rate, 0.1, 0.01, recovery=5.0)
+    assert recovering[4] == pytest.approx(at_horizon - 5.0)
+    np.testing.assert_allclose(recovering[:4], bound[:4])
     assert np.isinf(upper_acceleration_bound(np.array([np.inf]), np.array([3.0]), 0.1, 0.01))
 
 

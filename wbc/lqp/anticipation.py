@@ -17,8 +17,14 @@ linear bounds is
 
 attained at s = s_min, s = h or s* = 2 g / r (where the bound is −r² / (2 g),
 stopping exactly on the limit). With s_min the control period, the first step's
-prediction is included. Behind a limit (g < 0) only the horizon bound (Eq. 2.5)
-is used: it brings the coordinate back with the time constant of h.
+prediction is included.
+
+Behind a limit (g < 0, after a model mismatch pushed the coordinate over it), the
+horizon bound (Eq. 2.5) alone brings it back only with the time constant of h: an
+acceleration error of a few rad/s² (the simulator integrates Coriolis forces
+implicitly, the controller explicitly) then keeps it millimetres beyond. The bound
+there is min(f(h), max(f(s_min), f(h) − a_r)): the one-step return f(s_min),
+but never more than ``recovery`` a_r stronger than Eq. 2.5.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ def upper_acceleration_bound(
     horizon: float,
     step: float,
     prediction: str = "horizon",
+    recovery: float = np.inf,
 ) -> np.ndarray:
     """Largest acceleration keeping x + s ẋ + s² a / 2 below the limit (module docstring).
 
@@ -48,6 +55,7 @@ def upper_acceleration_bound(
         step: s_min [s], the control period (≤ h).
         prediction: ``"horizon"`` (every s in [step, h]) or ``"endpoint"`` (s = h only,
             exactly Eqs. 2.5 / 2.7).
+        recovery: a_r, the largest extra deceleration behind the limit [m/s² or rad/s²].
 
     Returns:
         The bound on a [m/s² or rad/s²] (+inf where the gap is infinite).
@@ -62,8 +70,8 @@ def upper_acceleration_bound(
     with np.errstate(divide="ignore", invalid="ignore"):
         critical = np.where(rate > 0.0, 2.0 * gap / np.where(rate > 0.0, rate, 1.0), horizon)
         critical = np.clip(critical, step, horizon)
-        bound = np.minimum.reduce(
-            (at_horizon, _bound_at(gap, rate, step), _bound_at(gap, rate, critical))
-        )
-    bound = np.where(gap >= 0.0, bound, at_horizon)
+        at_step = _bound_at(gap, rate, step)
+        bound = np.minimum.reduce((at_horizon, at_step, _bound_at(gap, rate, critical)))
+    behind = np.minimum(at_horizon, np.maximum(at_step, at_horizon - recovery))
+    bound = np.where(gap >= 0.0, bound, behind)
     return np.where(np.isinf(gap), np.inf, bound)

@@ -15,6 +15,13 @@ lie on the true cone, so every force it admits is admissible; its facets are
     (cos φ_k t₁ + sin φ_k t₂)·w − μ cos(π / npan) (n·w) ≤ 0,   φ_k = (2k + 1)π / npan.
 
 Open: w = 0 (bounds), the point moves freely; the columns of w stay in X.
+
+The drift of the kinematic rows is the body's *spatial* acceleration at the point,
+J̇_c q̇ = a_p − ω × v_p (a_p the classical acceleration at q̈ = 0). It equals the
+classical drift while the contact sticks (v_p = 0); when a simulated foot rotates
+slightly (ω ≠ 0), it keeps the rows of the foot's points consistent, whereas zero
+classical accelerations of three or more points of a spinning body contradict each
+other (their centripetal parts ω × (ω × r) are not a rigid acceleration field).
 """
 
 from __future__ import annotations
@@ -110,8 +117,10 @@ class PointContact(Constraint):
         return model.frame_jacobian(self.frame, "local_world_aligned")[:3]
 
     def drift(self, model: RobotModel) -> np.ndarray:
-        """J̇_c q̇ [3]: classical acceleration of the point at q̈ = 0 [m/s²]."""
-        return model.frame_drift(self.frame, "local_world_aligned")[:3]
+        """J̇_c q̇ [3]: spatial acceleration of the body at the point at q̈ = 0 [m/s²]."""
+        velocity = model.frame_velocity(self.frame, "local_world_aligned")
+        classical = model.frame_drift(self.frame, "local_world_aligned")[:3]
+        return classical - np.cross(velocity[3:], velocity[:3])
 
     def equality_count(self) -> int:
         return 3 if self.closed else 0

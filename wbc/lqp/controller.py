@@ -32,6 +32,7 @@ from wbc.lqp.decision_vector import DecisionVector
 from wbc.lqp.formalism import make_formalism
 from wbc.lqp.limits import (
     DEFAULT_POSITION_HORIZON,
+    DEFAULT_RECOVERY_ACCELERATION,
     DEFAULT_VELOCITY_HORIZON,
     DEFAULT_VELOCITY_LIMIT,
     JointLimits,
@@ -86,6 +87,7 @@ class LQPController:
         acceleration_limit: |q̈| bound [rad/s²], scalar, {joint: value} or None.
         position_limits: {joint: (q_min, q_max)} overriding the URDF [rad].
         position_prediction: ``"horizon"`` or ``"endpoint"`` (see :class:`JointLimits`).
+        recovery_acceleration: a_r [rad/s²] of a joint found beyond its limit (see :class:`JointLimits`).
         torque_limits: τ_max override ({joint: value} or scalar); default the URDF's.
         torque_rate_limit: τ̇_max [N·m/s] (scalar or {joint: value}) for Eq. 2.49, or None.
         name: controller name.
@@ -111,6 +113,7 @@ class LQPController:
         acceleration_limit=None,
         position_limits: Mapping[str, tuple[float, float]] | None = None,
         position_prediction: str = "horizon",
+        recovery_acceleration: float = DEFAULT_RECOVERY_ACCELERATION,
         torque_limits=None,
         torque_rate_limit=None,
         name: str = "lqp",
@@ -153,7 +156,8 @@ class LQPController:
             limits.append(JointLimits(
                 velocity_limit=velocity_limit, acceleration_limit=acceleration_limit,
                 position_limits=position_limits, velocity_horizon=velocity_horizon,
-                position_horizon=position_horizon, step=dt, prediction=position_prediction))
+                position_horizon=position_horizon, step=dt, prediction=position_prediction,
+                recovery_acceleration=recovery_acceleration))
         self.torque_rate_limit: TorqueRateLimit | None = None
         if torque_rate_limit is not None:
             self.torque_rate_limit = TorqueRateLimit(rate_limit=torque_rate_limit, step=dt)

@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 DEFAULT_VELOCITY_LIMIT = 5.0  # [rad/s]
 DEFAULT_VELOCITY_HORIZON = 0.2  # h1 [s]
 DEFAULT_POSITION_HORIZON = 0.1  # h2 [s]
+DEFAULT_RECOVERY_ACCELERATION = 20.0  # a_r [rad/s²], see wbc.lqp.anticipation
 
 
 def _positive(owner: str, label: str, value: float) -> float:
@@ -77,6 +78,8 @@ class JointLimits(Constraint):
         step: control period [s], the shortest prediction checked.
         prediction: ``"horizon"`` (Eq. 2.5 for every s in [step, h2]) or ``"endpoint"``
             (Eq. 2.5 at s = h2 only, as written in the thesis).
+        recovery_acceleration: a_r [rad/s²], the largest extra deceleration asked of a
+            joint found beyond its limit (``"horizon"`` prediction only).
     """
 
     def __init__(
@@ -90,8 +93,12 @@ class JointLimits(Constraint):
         position_horizon: float = DEFAULT_POSITION_HORIZON,
         step: float = 0.01,
         prediction: str = "horizon",
+        recovery_acceleration: float = DEFAULT_RECOVERY_ACCELERATION,
     ) -> None:
         super().__init__(name)
+        self.recovery_acceleration = float(recovery_acceleration)
+        if not self.recovery_acceleration >= 0.0:
+            raise ConfigError(f"{name}: recovery_acceleration must be ≥ 0, got {recovery_acceleration}")
         self.velocity_horizon = _positive(name, "velocity_horizon", velocity_horizon)
         self.position_horizon = _positive(name, "position_horizon", position_horizon)
         self.step = _positive(name, "step", step)
@@ -128,10 +135,9 @@ class JointLimits(Constraint):
         """(lower, upper) bounds on q̈ of the actuated DoF [rad/s²] (Eq. 2.6, merged)."""
         q = model.q[self.q_indices]
         v = model.v[self.dofs]
-        position_upper = upper_acceleration_bound(
-            self.q_max - q, v, self.position_horizon, self.step, self.prediction)
-        position_lower = -upper_acceleration_bound(
-            q - self.q_min, -v, self.position_horizon, self.step, self.prediction)
+        options = (self.position_horizon, self.step, self.prediction, self.recovery_acceleration)
+        position_upper = upper_acceleration_bound(self.q_max - q, v, *options)
+        position_lower = -upper_acceleration_bound(q - self.q_min, -v, *options)
         velocity_upper = (self.v_max - v) / self.velocity_horizon
         velocity_lower = (-self.v_max - v) / self.velocity_horizon
         lower = np.maximum(position_lower, velocity_lower)
