@@ -118,9 +118,9 @@ class PointContact(Constraint):
 
     def drift(self, model: RobotModel) -> np.ndarray:
         """J̇_c q̇ [3]: spatial acceleration of the body at the point at q̈ = 0 [m/s²]."""
-        velocity = model.frame_velocity(self.frame, "local_world_aligned")
+        vx, vy, vz, wx, wy, wz = model.frame_velocity(self.frame, "local_world_aligned")
         classical = model.frame_drift(self.frame, "local_world_aligned")[:3]
-        return classical - np.cross(velocity[3:], velocity[:3])
+        return classical - np.array((wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx))
 
     def equality_count(self) -> int:
         return 3 if self.closed else 0

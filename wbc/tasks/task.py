@@ -129,11 +129,11 @@ class Task(ABC):
         self.bind_layout(layout)
         self.bind(model)
         matrix, goal, jacobian = self.task_matrix(model, layout, t)
+        if self.homogenization == "identity" and self.normalization == "identity":
+            return matrix, goal
         scaling = task_scaling(
             model.mass_matrix_inverse, jacobian, self.homogenization, self.normalization
         )
-        if scaling is None:
-            return matrix, goal
         return scaling @ matrix, scaling @ goal
 
     def objective(self, model: RobotModel, layout: DecisionLayout, t: float) -> Objective:
