@@ -3,6 +3,7 @@ problem assembly and :class:`LQPController` (chapter 2).
 """
 
 from wbc.lqp.anticipation import upper_acceleration_bound
+from wbc.lqp.avoidance import ObstacleAvoidance
 from wbc.lqp.closures import BilateralClosure
 from wbc.lqp.constraint import Constraint
 from wbc.lqp.contacts import PointContact, friction_cone_facets, friction_cone_generators
@@ -26,6 +27,7 @@ __all__ = [
     "JointLimits",
     "LQPController",
     "LQPProblem",
+    "ObstacleAvoidance",
     "PointContact",
     "ProblemBuilder",
     "TorqueLimits",
