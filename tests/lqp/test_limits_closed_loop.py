@@ -101,3 +101,32 @@ def test_standing_icub_respects_limits_and_friction_cones(fresh_icub, backend):
     assert worst["cone"] <= 1e-6 * model.total_mass * 9.81  # the linearised cone, in the controller
     assert worst["true_cone"] <= 1e-6  # and the simulated contact forces stay in Coulomb's cone
     assert abs(world.q[2] - q0[2]) < 0.02  # still standing
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_torque_rate_limit_smooths_a_step_of_the_goal(arm, backend):
+    """Eq. 2.49: |τ − τ_p| ≤ τ̇_max dt, where the unconstrained step jumps.
+
+    The first step has no previous torque: the limit applies from the second one.
+    """
+    rate_limit, dt = 50.0, 0.01
+    jumps = {}
+    for limited in (True, False):
+        task = JointTask("arm", target=np.zeros(3), kp=100.0)
+        controller = LQPController(arm, [task], torque_rate_limit=rate_limit if limited else None,
+                                   settings=SolverSettings(backend=backend))
+        world = World(arm, q=np.zeros(3))
+        adapter = world.add_controller(TorqueController(controller))
+        world.step(dt)
+        previous, largest = adapter.tau.copy(), 0.0
+        for step in range(100):
+            if step == 20:
+                task.set_target(np.array([1.0, -0.5, 1.0]))  # a step of the goal
+            world.step(dt)
+            largest = max(largest, float(np.max(np.abs(adapter.tau - previous))))
+            previous = adapter.tau.copy()
+        # cvxopt stops at status "unknown" on one step; the fallback (previous τ) is rate-safe
+        assert controller.failure_count <= (1 if backend == "cvxopt" else 0)
+        jumps[limited] = largest
+    assert jumps[True] <= rate_limit * dt * (1 + 1e-6)
+    assert jumps[False] > 2 * rate_limit * dt

@@ -52,3 +52,34 @@ def test_end_effector_position_task_reaches_its_goal(arm, backend, formalism, ho
     world = _run(arm, [task], backend, formalism)
     arm.update(world.q, world.v)
     assert np.linalg.norm(arm.frame_position("end_effector") - HAND_GOAL) <= 1e-3
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_feed_forward_tracks_a_trajectory_closely(arm, backend):
+    """A minimum-jerk reach in 1.5 s: with ẗ_goal and ṫ_goal in Eq. 2.41 the hand stays on it."""
+    from wbc.tasks import MinimumJerkTrajectory
+
+    arm.update(START, np.zeros(3))
+    start = arm.frame_position("end_effector")
+    trajectory = MinimumJerkTrajectory(start, HAND_GOAL, duration=1.5)
+    errors = {}
+    for label, feed_forward in (("tracking", True), ("reaching", False)):
+        task = FrameTask("hand", "end_effector", components="position", kp=20.0)
+        if feed_forward:
+            task.set_trajectory(trajectory)
+        else:  # the same moving goal, without its velocity and acceleration
+            from wbc.tasks import TrajectoryPoint
+
+            task.set_trajectory(lambda t: TrajectoryPoint(trajectory(t).position, np.zeros(3), np.zeros(3)))
+        controller = LQPController(arm, [task], settings=SolverSettings(backend=backend))
+        world = World(arm, q=START)
+        world.add_controller(TorqueController(controller))
+        worst = 0.0
+        for _ in range(200):
+            world.step(0.01)
+            arm.update(world.q, world.v)
+            worst = max(worst, float(np.linalg.norm(arm.frame_position("end_effector")
+                                                    - trajectory(world.t).position)))
+        errors[label] = worst
+    assert errors["tracking"] < 2e-3
+    assert errors["reaching"] > 5 * errors["tracking"]
