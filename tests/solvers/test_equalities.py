@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from wbc.solvers import RowSpace, independent_equalities
 
@@ -62,10 +63,24 @@ def test_independent_equalities_keeps_original_rows_and_counts_the_rest(rng):
     A = np.vstack([A, A[0] + A[1]])
     b = rng.normal(size=3)
     b = np.append(b, b[0] + b[1])  # consistent
-    kept_A, kept_b, dropped = independent_equalities(A, b)
-    assert dropped == 1 and kept_A.shape == (3, n)
-    for row, value in zip(kept_A, kept_b):
+    reduced = independent_equalities(A, b)
+    assert reduced.dropped == 1 and reduced.A.shape == (3, n)
+    assert reduced.inconsistency < 1e-13
+    for row, value in zip(reduced.A, reduced.b):
         index = int(np.flatnonzero(np.all(A == row, axis=1))[0])
         assert b[index] == value
-    x = np.linalg.lstsq(kept_A, kept_b, rcond=None)[0]
+    x = np.linalg.lstsq(reduced.A, reduced.b, rcond=None)[0]
     np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-12)  # the full system holds
+
+
+def test_inconsistency_is_the_mismatch_of_the_combined_targets(rng):
+    n = 4
+    A = rng.normal(size=(2, n))
+    A = np.vstack([A, 3.0 * A[0] - A[1], np.zeros(n)])
+    b = np.array([1.0, 2.0, 3.0 * 1.0 - 2.0 + 0.25, 0.0])  # row 2 off by 0.25
+    reduced = independent_equalities(A, b)
+    assert reduced.dropped == 2
+    assert reduced.inconsistency == pytest.approx(0.25 / 3.0 if reduced.worst_row == 0
+                                                  else 0.25, rel=1e-9)
+    b[3] = 0.5  # 0 · x = 0.5
+    assert independent_equalities(A, b).inconsistency >= 0.5

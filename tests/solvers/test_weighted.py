@@ -86,15 +86,17 @@ def test_cvxopt_needs_the_dependent_rows_dropped(rng):
     assert WeightedStrategy().solve(levels, Constraints(n, A=A, b=b), settings).success
 
 
-def test_inconsistent_dependent_rows_are_reported_as_a_failure(backend):
+@pytest.mark.parametrize("strategy", [WeightedStrategy, HierarchicalStrategy])
+def test_inconsistent_dependent_rows_are_reported_as_a_failure(backend, strategy):
     """x0 + x1 = 1 and 2 x0 + 2 x1 = 3: dropping one row must not hide the infeasibility."""
     A = np.array([[1.0, 1.0, 0.0], [2.0, 2.0, 0.0]])
-    solution = WeightedStrategy().solve([[Objective(np.eye(3), np.zeros(3))]],
-                                        Constraints(3, A=A, b=np.array([1.0, 3.0])),
-                                        SolverSettings(backend))
+    solution = strategy().solve([[Objective(np.eye(3), np.zeros(3))]],
+                                Constraints(3, A=A, b=np.array([1.0, 3.0]), name="closure"),
+                                SolverSettings(backend))
     assert not solution.success and solution.x is None and solution.failed_level == 0
-    assert "dependent equality rows are inconsistent" in solution.status
-    assert solution.primal_residual >= 1.0 / 3.0 - 1e-9  # min over x of the worst row
+    assert solution.status.startswith("infeasible: equality row 1 of constraint block "
+                                      "'closure' depends on the others but its target "
+                                      "differs by 1 ")
 
 
 def test_warm_start_gives_the_same_solution(backend, rng, monkeypatch):

@@ -10,7 +10,10 @@ a new block is O(m_new · n · rank) instead of refactorising the whole stack.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
+from scipy.linalg import solve_triangular
 from scipy.linalg.lapack import dgeqp3, dorgqr
 
 DEFAULT_RANK_TOLERANCE = 1e-9
@@ -90,20 +93,56 @@ class RowSpace:
         return np.sort(nonzero[pivots[:count]])
 
 
-def independent_equalities(A: np.ndarray, b: np.ndarray,
-                           tolerance: float = DEFAULT_RANK_TOLERANCE
-                           ) -> tuple[np.ndarray, np.ndarray, int]:
-    """Independent rows of A x = b: (A_kept, b_kept, number of rows dropped).
+class IndependentEqualities(NamedTuple):
+    """An equality system reduced to independent rows, and how consistent the rest was.
 
-    Dropping a row keeps the solution set only if the row is consistent with the kept
-    ones; callers check the full system's residual afterwards.
+    Attributes:
+        A, b: the kept rows [(r, n)], [(r,)], original rows in their original order.
+        dropped: number of rows removed.
+        inconsistency: largest |b_j − Σ_k c_jk b_k| over the removed rows j, where
+            A_j = Σ_k c_jk A_k on the kept rows k (zero when the system is consistent);
+            in the units of b.
+        worst_row: index in the original system of the row reaching it (None if none).
+    """
+
+    A: np.ndarray
+    b: np.ndarray
+    dropped: int
+    inconsistency: float
+    worst_row: int | None
+
+
+def independent_equalities(A: np.ndarray, b: np.ndarray,
+                           tolerance: float = DEFAULT_RANK_TOLERANCE) -> IndependentEqualities:
+    """Independent rows of A x = b, and the inconsistency of the removed ones.
+
+    A removed row is (up to ``tolerance``) a combination of the kept rows; the system
+    has the same solutions as its kept rows only if the right-hand sides combine the
+    same way, which ``inconsistency`` measures before anything is solved.
     """
     norms = np.linalg.norm(A, axis=1)
     nonzero = np.flatnonzero(norms > 0.0)
+    zero = np.flatnonzero(norms == 0.0)
+    worst, worst_row = 0.0, None
+    if zero.size:  # 0 · x = b_j
+        j = int(zero[np.argmax(np.abs(b[zero]))])
+        worst, worst_row = float(abs(b[j])), j
     if nonzero.size == 0:
-        return A[:0], b[:0], A.shape[0]
-    count, pivots, _, _ = _pivoted_rank(A[nonzero] / norms[nonzero, None], tolerance, A.shape[1])
+        return IndependentEqualities(A[:0], b[:0], A.shape[0], worst, worst_row)
+    directions = A[nonzero] / norms[nonzero, None]
+    count, pivots, factors, _ = _pivoted_rank(directions, tolerance, A.shape[1])
     if count == A.shape[0]:
-        return A, b, 0
-    kept = np.sort(nonzero[pivots[:count]])
-    return A[kept], b[kept], A.shape[0] - kept.size
+        return IndependentEqualities(A, b, 0, 0.0, None)
+    kept, removed = pivots[:count], pivots[count:]
+    if removed.size:
+        # directions[removed] ≈ C directions[kept] with C = (R11⁻¹ R12)ᵀ
+        coefficients = solve_triangular(factors[:count, :count], factors[:count, count:],
+                                        check_finite=False)
+        unit_rhs = b[nonzero] / norms[nonzero]
+        mismatch = np.abs(unit_rhs[removed] - coefficients.T @ unit_rhs[kept])
+        mismatch *= norms[nonzero][removed]
+        j = int(np.argmax(mismatch))
+        if mismatch[j] > worst:
+            worst, worst_row = float(mismatch[j]), int(nonzero[removed[j]])
+    rows = np.sort(nonzero[kept])
+    return IndependentEqualities(A[rows], b[rows], A.shape[0] - rows.size, worst, worst_row)

@@ -18,13 +18,11 @@ above it (``failed_level`` names the failed one).
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from wbc.solvers.build import DEFAULT_REGULARIZATION, cost_matrices, make_problem
 from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace
+from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace, independent_equalities
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
@@ -32,8 +30,8 @@ from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
-    check_against_constraints,
     check_levels,
+    inconsistent_equalities,
     level_costs,
 )
 
@@ -67,8 +65,12 @@ class HierarchicalStrategy(Strategy):
         space = RowSpace(n, self.rank_tolerance)
         equalities, rhs, dropped = np.zeros((0, n)), np.zeros(0), 0
         if c.A is not None:
-            kept = space.add(c.A)
-            equalities, rhs, dropped = c.A[kept], c.b[kept], c.n_eq - kept.size
+            reduced = independent_equalities(c.A, c.b, self.rank_tolerance)
+            failure = inconsistent_equalities(reduced, c, settings)
+            if failure is not None:
+                return failure
+            equalities, rhs, dropped = reduced.A, reduced.b, reduced.dropped
+            space.add(equalities)
         stages = checked or [[]]
         level_rows = [_level_rows(level, n) for level in stages]
         solvable = [i for i, rows in enumerate(level_rows) if rows.shape[0]]
@@ -89,11 +91,6 @@ class HierarchicalStrategy(Strategy):
             P, q = cost_matrices(stages[i], n, self.regularization)
             problem = make_problem(P, q, equalities, rhs, c.G, c.h, c.lb, c.ub)
             result = solve_checked_qp(problem, settings, self._initial_guess(i, n, settings))
-            if result.success:
-                violation, rejection = check_against_constraints(constraints, result.x, settings)
-                if rejection is not None:
-                    result = dataclasses.replace(result, success=False, status=rejection,
-                                                 primal_residual=violation)
             statistics.append(LevelStatistics(
                 level=i, success=result.success, status=result.status,
                 primal_residual=result.primal_residual, solve_time=result.solve_time,

@@ -1,4 +1,4 @@
-"""What the weighted and hierarchical strategies share: levels, warm start, final checks."""
+"""What the weighted and hierarchical strategies share: levels, warm start, data checks."""
 
 from __future__ import annotations
 
@@ -9,9 +9,10 @@ import numpy as np
 from wbc.exceptions import DimensionError, QPError
 from wbc.solvers.build import DEFAULT_REGULARIZATION, check_regularization
 from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE
+from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, IndependentEqualities
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
+from wbc.solvers.solution import Solution
 
 Levels = Sequence[Sequence[Objective]]
 """Objectives grouped by priority, level 0 (the most important) first."""
@@ -57,31 +58,19 @@ def level_costs(levels: list[list[Objective]], x: np.ndarray) -> tuple[float, ..
     return tuple(sum((objective.cost(x) for objective in level), 0.0) for level in levels)
 
 
-def constraint_scale(constraints: Constraints | None, x: np.ndarray) -> float:
-    """Magnitude of x and of the constraint terms, for the residual threshold."""
-    scale = max(1.0, float(np.max(np.abs(x), initial=0.0)))
-    if constraints is None:
-        return scale
-    if constraints.A is not None:
-        scale = max(scale, float(np.max(np.abs(constraints.A @ x), initial=0.0)),
-                    float(np.max(np.abs(constraints.b), initial=0.0)))
-    if constraints.G is not None:
-        scale = max(scale, float(np.max(np.abs(constraints.G @ x), initial=0.0)),
-                    float(np.max(np.abs(constraints.h), initial=0.0)))
-    return scale
-
-
-def check_against_constraints(constraints: Constraints | None, x: np.ndarray,
-                              settings: SolverSettings) -> tuple[float, str | None]:
-    """(violation of the original constraints at x, reason to reject x or None)."""
-    if constraints is None:
-        return 0.0, None
-    violation = constraints.violation(x)
-    threshold = settings.primal_threshold(constraint_scale(constraints, x))
-    if violation > threshold:
-        return violation, (f"the solution violates the original constraints by {violation:.3g} "
-                           f"(> {threshold:.3g}): dependent equality rows are inconsistent")
-    return violation, None
+def inconsistent_equalities(reduced: IndependentEqualities, constraints: Constraints,
+                            settings: SolverSettings) -> Solution | None:
+    """The failure to report if the removed equality rows contradict the kept ones."""
+    scale = max(1.0, float(np.abs(constraints.b).max())) if constraints.n_eq else 1.0
+    threshold = settings.primal_threshold(scale)
+    if reduced.inconsistency <= threshold:
+        return None
+    status = (f"infeasible: equality row {reduced.worst_row} of {constraints.label} depends on "
+              f"the others but its target differs by {reduced.inconsistency:.3g} "
+              f"(> {threshold:.3g}) from the same combination of theirs")
+    return Solution(x=None, success=False, status=status, primal_residual=np.inf,
+                    dual_residual=None, objective=None, solve_time=0.0,
+                    backend=settings.backend, iterations=None, failed_level=0)
 
 
 class Strategy:

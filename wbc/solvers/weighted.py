@@ -13,8 +13,8 @@ from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
-    check_against_constraints,
     check_levels,
+    inconsistent_equalities,
     level_costs,
 )
 
@@ -46,14 +46,15 @@ class WeightedStrategy(Strategy):
         c = constraints if constraints is not None else Constraints(n)
         A, b, dropped = c.A, c.b, 0
         if A is not None and self.remove_dependent_equalities:
-            A, b, dropped = independent_equalities(A, b, self.rank_tolerance)
+            reduced = independent_equalities(A, b, self.rank_tolerance)
+            failure = inconsistent_equalities(reduced, c, settings)
+            if failure is not None:
+                return failure
+            A, b, dropped = reduced.A, reduced.b, reduced.dropped
         problem = make_problem(P, q, A, b, c.G, c.h, c.lb, c.ub)
         result = solve_checked_qp(problem, settings, self._initial_guess(0, n, settings))
-        if result.success and dropped:
-            violation, reason = check_against_constraints(constraints, result.x, settings)
-            result = dataclasses.replace(result, primal_residual=violation)
-            if reason is not None:
-                result = dataclasses.replace(result, x=None, success=False, status=reason)
+        if result.success and dropped:  # report the residual of the system as given
+            result = dataclasses.replace(result, primal_residual=c.violation(result.x))
         statistics = LevelStatistics(
             level=0, success=result.success, status=result.status,
             primal_residual=result.primal_residual, solve_time=result.solve_time,
