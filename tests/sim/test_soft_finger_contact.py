@@ -186,7 +186,7 @@ def box_centre(model, world) -> np.ndarray:
 
 
 @pytest.mark.parametrize("torsion_radius", [0.0, 0.01])
-def test_box_stays_on_a_slope_steeper_than_its_friction_cone_allows(box, torsion_radius):
+def test_box_stays_still_on_a_slope_inside_its_friction_cone(box, torsion_radius):
     world, contacts, _ = box_on_slope(box, mu=0.5, torsion_radius=torsion_radius)  # tan 20° = 0.36
     start = box_centre(box, world)
     for _ in range(2000):  # 2 s
