@@ -6,37 +6,47 @@ This package knows nothing of robots: a level is a list of :class:`Objective`
 """
 
 from wbc.exceptions import QPError, UnknownBackendError
-from wbc.solvers.build import DEFAULT_REGULARIZATION, build_qp
-from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace, independent_equalities
-from wbc.solvers.hierarchical import HierarchicalStrategy
-from wbc.solvers.objective import Objective
-from wbc.solvers.settings import (
+from wbc.solvers.backends import (
+    BACKENDS,
     SUPPORTED_BACKENDS,
     TOLERANCE_OPTIONS,
     WARM_START_BACKENDS,
-    SolverSettings,
+    BackendProfile,
     available_backends,
 )
+from wbc.solvers.build import DEFAULT_REGULARIZATION, build_qp
+from wbc.solvers.constraints import Constraints
+from wbc.solvers.equalities import (
+    DEFAULT_RANK_TOLERANCE,
+    IndependentEqualities,
+    RowSpace,
+    independent_equalities,
+)
+from wbc.solvers.hierarchical import HierarchicalStrategy
+from wbc.solvers.objective import Objective
+from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
 from wbc.solvers.solve import solve_qp
 from wbc.solvers.weighted import WeightedStrategy
 
 __all__ = [
+    "BACKENDS",
+    "BackendProfile",
+    "Constraints",
     "DEFAULT_RANK_TOLERANCE",
     "DEFAULT_REGULARIZATION",
-    "SUPPORTED_BACKENDS",
-    "TOLERANCE_OPTIONS",
-    "WARM_START_BACKENDS",
-    "Constraints",
     "HierarchicalStrategy",
+    "IndependentEqualities",
     "LevelStatistics",
     "Objective",
     "QPError",
     "RowSpace",
+    "SUPPORTED_BACKENDS",
     "Solution",
     "SolverSettings",
+    "TOLERANCE_OPTIONS",
     "UnknownBackendError",
+    "WARM_START_BACKENDS",
     "WeightedStrategy",
     "available_backends",
     "build_qp",

@@ -9,7 +9,10 @@ objectives. Two implementation choices keep the cascade robust:
   consistent, and so is the problem (x_{i-1}* is feasible);
 * the stacked rows are reduced to an independent set (:class:`RowSpace`): redundant
   or dependent rows, e.g. a task repeated below or a posture task covering a CoM task,
-  would otherwise break backends that need full row rank (quadprog, cvxopt).
+  would otherwise break backends that need full row rank (quadprog, cvxopt). The
+  constraints' own dependent rows are dropped only if their targets agree with the
+  kept rows (:func:`independent_equalities`); otherwise the problem is infeasible and
+  reported so before any QP is solved.
 
 When the kept rows reach rank n, x is determined and the remaining levels are not
 solved. When a level fails, the cascade stops and returns the solution of the level

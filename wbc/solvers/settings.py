@@ -1,45 +1,14 @@
-"""Which QP backend runs, and how precisely: one tolerance mapped onto each backend's options.
+"""Which QP backend runs, how precisely, and whether it is warm-started.
 
-Every backend is reached through ``qpsolvers`` under its own keyword. Several default
-to loose tolerances (proxqp, osqp: ≈ 1e-3), so :class:`SolverSettings` maps its one
-``tolerance`` ε explicitly onto each backend's own stopping criteria:
-
-========  ===========================================================  ==========
-backend   options set from ε                                           max_iter
-========  ===========================================================  ==========
-proxqp    eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
-          eps_duality_gap_abs = eps_duality_gap_rel = ε
-osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
-          polish_refine_iter = 10 (a), raise_error = False
-piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
-          eps_duality_gap_abs = eps_duality_gap_rel = ε
-clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
-cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e)         maxiters
-daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
-          eta_prox = ε / 100 (d)
-quadprog  none: dual active set, exact up to rounding (e)              (none)
-========  ===========================================================  ==========
-
-(a) polishing solves the KKT system of the ADMM active set; its default 3 refinement
-    steps leave errors ≈ 1e-3 when P has a condition number ≈ 1e6 (weights 1 and 1e-3).
-(b) iterative refinement of its KKT solves: without it, cascade levels stop at a gap
-    ≈ 1e-6 on a singular KKT matrix. It may still stop a step short of ε ("unknown");
-    such a point is accepted only if its KKT residuals meet ε (see ``solve_qp``).
-(c) daqp's default; tighter values make it cycle when P is near singular.
-(d) stop of its proximal outer loop (used when P is near singular): the default
-    leaves errors ≈ 1 in the directions weighted by ω² ≈ 1e-6.
-(e) they factorise P unregularised (quadprog's Cholesky needs P ≻ 0, cvxopt's KKT
-    matrix turns singular): :func:`~wbc.solvers.solve_qp` adds 1e-12 · max diag(P)
-    to the diagonal (``wbc.solvers.solve.DEFINITE_COST_FLOOR``).
-
-ε also sets the primal-residual threshold that decides whether a returned point is
-accepted (see :attr:`SolverSettings.max_primal_residual`).
+The one ``tolerance`` ε is mapped onto each backend's own stopping criteria by the
+table of :mod:`wbc.solvers.backends`; it also sets the primal-residual threshold that
+decides whether a returned point is accepted (:meth:`SolverSettings.primal_threshold`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -47,76 +16,10 @@ from typing import Any
 import qpsolvers
 
 from wbc.exceptions import QPError, UnknownBackendError
-
-
-def _proxqp(tolerance: float) -> dict[str, Any]:
-    return {"eps_abs": tolerance, "eps_rel": tolerance, "check_duality_gap": True,
-            "eps_duality_gap_abs": tolerance, "eps_duality_gap_rel": tolerance}
-
-
-def _osqp(tolerance: float) -> dict[str, Any]:
-    return {"eps_abs": tolerance, "eps_rel": tolerance, "polishing": True,
-            "polish_refine_iter": 10, "raise_error": False}
-
-
-def _piqp(tolerance: float) -> dict[str, Any]:
-    return {"eps_abs": tolerance, "eps_rel": tolerance, "check_duality_gap": True,
-            "eps_duality_gap_abs": tolerance, "eps_duality_gap_rel": tolerance}
-
-
-def _clarabel(tolerance: float) -> dict[str, Any]:
-    return {"tol_gap_abs": tolerance, "tol_gap_rel": tolerance, "tol_feas": tolerance}
-
-
-def _cvxopt(tolerance: float) -> dict[str, Any]:
-    return {"abstol": tolerance, "reltol": tolerance, "feastol": tolerance, "refinement": 2}
-
-
-def _daqp(tolerance: float) -> dict[str, Any]:
-    return {"primal_tol": tolerance, "dual_tol": min(tolerance, 1e-12),
-            "eta_prox": 1e-2 * tolerance}
-
-
-def _quadprog(tolerance: float) -> dict[str, Any]:
-    return {}
-
-
-TOLERANCE_OPTIONS: Mapping[str, Callable[[float], dict[str, Any]]] = MappingProxyType({
-    "clarabel": _clarabel,
-    "cvxopt": _cvxopt,
-    "daqp": _daqp,
-    "osqp": _osqp,
-    "piqp": _piqp,
-    "proxqp": _proxqp,
-    "quadprog": _quadprog,
-})
-"""Backend keyword → options implementing a tolerance ε (the table above)."""
-
-ITERATION_LIMIT_OPTION: Mapping[str, str | None] = MappingProxyType({
-    "clarabel": "max_iter",
-    "cvxopt": "maxiters",
-    "daqp": "iter_limit",
-    "osqp": "max_iter",
-    "piqp": "max_iter",
-    "proxqp": "max_iter",
-    "quadprog": None,
-})
-"""Backend keyword → name of its iteration-limit option (None: it has none)."""
-
-WARM_START_BACKENDS: frozenset[str] = frozenset({"cvxopt", "daqp", "osqp", "proxqp"})
-"""Backends that use a primal initial guess (``initvals``); the others ignore it."""
-
-SUPPORTED_BACKENDS: tuple[str, ...] = tuple(sorted(TOLERANCE_OPTIONS))
-"""Backends whose tolerances wbc knows how to set."""
+from wbc.solvers.backends import BACKENDS, SUPPORTED_BACKENDS, available_backends
 
 RESIDUAL_MARGIN = 10.0
 """Accepted primal residual, in units of ε × the problem's scale (see SolverSettings)."""
-
-
-def available_backends() -> list[str]:
-    """Supported backends installed in this environment, sorted by keyword."""
-    installed = set(qpsolvers.available_solvers)
-    return [backend for backend in SUPPORTED_BACKENDS if backend in installed]
 
 
 @dataclass(frozen=True)
@@ -126,10 +29,10 @@ class SolverSettings:
     Attributes:
         backend: qpsolvers keyword of the backend ("daqp", "proxqp", "quadprog", ...).
         tolerance: ε, mapped onto the backend's own primal, dual and gap tolerances
-            (module table) [same unit as the constraints' residuals].
+            (table of :mod:`wbc.solvers.backends`) [unit of the constraint residuals].
         max_iter: iteration limit of the backend, None for its default.
         warm_start: pass the previous solution as initial guess to the backends
-            that use one (:data:`WARM_START_BACKENDS`).
+            that use one (``BackendProfile.warm_start``).
         options: extra backend options passed as they are (they override the mapped ones).
         max_primal_residual: largest accepted primal residual; None (default) derives it
             from ε as ``RESIDUAL_MARGIN · ε · max(1, ‖x‖∞, ‖b‖∞, ‖A x‖∞, ‖h‖∞, ‖G x‖∞)``.
@@ -162,7 +65,7 @@ class SolverSettings:
                     or self.max_iter < 1):
                 raise QPError(f"SolverSettings: max_iter must be a positive integer or None, "
                               f"got {self.max_iter!r}")
-            if ITERATION_LIMIT_OPTION[self.backend] is None:
+            if BACKENDS[self.backend].iteration_limit is None:
                 raise QPError(f"SolverSettings: {self.backend} has no iteration limit; "
                               f"leave max_iter at None")
         if not isinstance(self.warm_start, bool):
@@ -175,9 +78,10 @@ class SolverSettings:
         if self.max_primal_residual is not None:
             object.__setattr__(self, "max_primal_residual",
                                _positive_float(self.max_primal_residual, "max_primal_residual"))
-        options = TOLERANCE_OPTIONS[self.backend](tolerance)
+        profile = BACKENDS[self.backend]
+        options = profile.tolerance_options(tolerance)
         if self.max_iter is not None:
-            options[ITERATION_LIMIT_OPTION[self.backend]] = self.max_iter
+            options[profile.iteration_limit] = self.max_iter
         options.update(self.options)
         object.__setattr__(self, "_backend_options", MappingProxyType(options))
 
@@ -189,7 +93,7 @@ class SolverSettings:
     @property
     def uses_warm_start(self) -> bool:
         """True when an initial guess will be passed to the backend."""
-        return self.warm_start and self.backend in WARM_START_BACKENDS
+        return self.warm_start and BACKENDS[self.backend].warm_start
 
     def primal_threshold(self, scale: float) -> float:
         """Largest accepted primal residual for a problem of magnitude ``scale`` (≥ 1)."""

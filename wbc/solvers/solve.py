@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 import qpsolvers
@@ -15,60 +13,10 @@ from qpsolvers.warnings import SparseConversionWarning
 
 from wbc.exceptions import DimensionError, NonFiniteError, QPError
 from wbc.solvers._checks import as_vector
+from wbc.solvers.backends import BACKENDS
 from wbc.solvers.kkt import kkt_residuals, primal_residual
 from wbc.solvers.settings import RESIDUAL_MARGIN, SolverSettings
 from wbc.solvers.solution import Solution
-
-
-def _iterations_from_info(result: qpsolvers.Solution) -> int | None:
-    info = result.extras.get("info")
-    return int(info.iter) if info is not None and hasattr(info, "iter") else None
-
-
-def _status_from_info(result: qpsolvers.Solution) -> str | None:
-    info = result.extras.get("info")
-    return None if info is None else str(info.status)
-
-
-def _status_from_extras(result: qpsolvers.Solution) -> str | None:
-    status = result.extras.get("status") if isinstance(result.extras, dict) else None
-    return None if status is None else str(status)
-
-
-def _cvxopt_iterations(result: qpsolvers.Solution) -> int | None:
-    iterations = result.extras.get("iterations") if isinstance(result.extras, dict) else None
-    return None if iterations is None else int(iterations)
-
-
-def _quadprog_iterations(result: qpsolvers.Solution) -> int | None:
-    iterations = result.extras.get("iterations")
-    return None if iterations is None else int(np.atleast_1d(iterations)[0])
-
-
-def _unknown(result: qpsolvers.Solution) -> None:
-    return None
-
-
-# backend -> (status reader, iteration reader); None status falls back to found/not found
-_REPORT_READERS: dict[str, tuple[Callable[[qpsolvers.Solution], Any], ...]] = {
-    "clarabel": (_status_from_extras, _unknown),
-    "cvxopt": (_status_from_extras, _cvxopt_iterations),
-    "daqp": (_unknown, _unknown),
-    "osqp": (_status_from_info, _iterations_from_info),
-    "piqp": (_status_from_info, _iterations_from_info),
-    "proxqp": (_status_from_info, _iterations_from_info),
-    "quadprog": (_unknown, _quadprog_iterations),
-}
-
-
-DEFINITE_COST_FLOOR = {"cvxopt": 1e-12, "quadprog": 1e-12}
-"""Backends that factorise P without regularising it: diagonal added, relative to max diag(P).
-
-quadprog's Cholesky of P fails, and cvxopt's KKT matrix becomes singular near the
-optimum, when P is only the regularisation ω0² = 1e-14 away from a rank-deficient
-task (the usual case on a cascade level): both need a shift above ≈ n·eps·‖P‖. The
-shift acts, like T0, only on the directions no objective constrains.
-"""
 
 
 def _with_definite_cost(problem: qpsolvers.Problem, floor: float) -> qpsolvers.Problem:
@@ -162,9 +110,10 @@ def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
             return _failure(settings, f"infeasible: lb > ub for variables {crossed[:10].tolist()}")
     guess = initvals if settings.uses_warm_start else None
     backend = settings.backend
+    profile = BACKENDS[backend]
     backend_problem = problem
-    if backend in DEFINITE_COST_FLOOR:
-        backend_problem = _with_definite_cost(problem, DEFINITE_COST_FLOOR[backend])
+    if profile.cost_floor > 0.0:
+        backend_problem = _with_definite_cost(problem, profile.cost_floor)
     caught: list[warnings.WarningMessage] = []
     start = time.perf_counter()
     try:
@@ -183,12 +132,11 @@ def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
         return _failure(settings, f"{backend} failed: {type(exc).__name__}: {exc}",
                         time.perf_counter() - start)
     solve_time = time.perf_counter() - start
-    read_status, read_iterations = _REPORT_READERS[backend]
-    status = read_status(result) or ("solved" if result.found else "no solution found")
+    status = profile.read_status(result) or ("solved" if result.found else "no solution found")
     notes = "; ".join(dict.fromkeys(str(w.message) for w in caught))
     if notes:
         status = f"{status} ({notes})"
-    iterations = read_iterations(result)
+    iterations = profile.read_iterations(result)
     x = None if result.x is None else np.asarray(result.x, dtype=float).reshape(-1)
     if x is None or x.shape != (n,) or not np.isfinite(x).all():
         return _failure(settings, f"{backend}: {status}" if not result.found else

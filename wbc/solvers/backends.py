@@ -1,0 +1,148 @@
+"""Everything wbc knows about each QP backend, in one profile per qpsolvers keyword.
+
+Several backends default to loose tolerances (proxqp, osqp: ≈ 1e-3), so one tolerance
+ε is mapped explicitly onto each backend's own stopping criteria:
+
+========  ===========================================================  ==========
+backend   options set from ε                                           max_iter
+========  ===========================================================  ==========
+proxqp    eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
+          eps_duality_gap_abs = eps_duality_gap_rel = ε
+osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
+          polish_refine_iter = 10 (a), raise_error = False
+piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
+          eps_duality_gap_abs = eps_duality_gap_rel = ε
+clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
+cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e)         maxiters
+daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
+          eta_prox = ε / 100 (d)
+quadprog  none: dual active set, exact up to rounding (e)              (none)
+========  ===========================================================  ==========
+
+(a) polishing solves the KKT system of the ADMM active set; its default 3 refinement
+    steps leave errors ≈ 1e-3 when P has a condition number ≈ 1e6 (weights 1 and 1e-3).
+(b) iterative refinement of its KKT solves: without it, cascade levels stop at a gap
+    ≈ 1e-6 on a singular KKT matrix. It may still stop a step short of ε ("unknown");
+    such a point is accepted only if its KKT residuals meet ε (see ``solve_qp``).
+(c) daqp's default; tighter values make it cycle when P is near singular.
+(d) stop of its proximal outer loop (used when P is near singular): the default
+    leaves errors ≈ 1 in the directions weighted by ω² ≈ 1e-6.
+(e) they factorise P unregularised (quadprog's Cholesky needs P ≻ 0, cvxopt's KKT
+    matrix turns singular) when P is only ω0² = 1e-14 away from a rank-deficient task,
+    as on every cascade level: :func:`~wbc.solvers.solve_qp` adds 1e-12 · max diag(P)
+    to P's diagonal for them (``cost_floor``), which acts, like T0, only on the
+    directions no objective constrains.
+
+Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
+table above, and its entries in the test tables (``tests/solvers``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+import qpsolvers
+
+Reader = Callable[[qpsolvers.Solution], Any]
+
+
+def _from_info(field: str) -> Reader:
+    """Reads ``extras["info"].<field>`` (proxqp, osqp, piqp)."""
+    def read(result: qpsolvers.Solution) -> Any:
+        info = result.extras.get("info") if isinstance(result.extras, dict) else None
+        return getattr(info, field, None)
+    return read
+
+
+def _from_extras(key: str) -> Reader:
+    """Reads ``extras[key]`` (clarabel, cvxopt, quadprog)."""
+    def read(result: qpsolvers.Solution) -> Any:
+        return result.extras.get(key) if isinstance(result.extras, dict) else None
+    return read
+
+
+def _unknown(result: qpsolvers.Solution) -> None:
+    return None
+
+
+@dataclass(frozen=True)
+class BackendProfile:
+    """How wbc drives one backend.
+
+    Attributes:
+        tolerance_options: ε → the backend's options implementing it (table above).
+        iteration_limit: name of its iteration-limit option, None if it has none.
+        warm_start: it uses a primal initial guess (``initvals``).
+        status: reads its status from a qpsolvers Solution (None: unknown).
+        iterations: reads its iteration count (None: not reported through qpsolvers).
+        cost_floor: diagonal added to P, relative to max diag(P) (note e).
+    """
+
+    tolerance_options: Callable[[float], dict[str, Any]]
+    iteration_limit: str | None
+    warm_start: bool
+    status: Reader = _unknown
+    iterations: Reader = _unknown
+    cost_floor: float = 0.0
+
+    def read_status(self, result: qpsolvers.Solution) -> str | None:
+        status = self.status(result)
+        return None if status is None else str(status)
+
+    def read_iterations(self, result: qpsolvers.Solution) -> int | None:
+        iterations = self.iterations(result)
+        return None if iterations is None else int(np.atleast_1d(iterations)[0])
+
+
+BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
+    "clarabel": BackendProfile(
+        lambda eps: {"tol_gap_abs": eps, "tol_gap_rel": eps, "tol_feas": eps},
+        iteration_limit="max_iter", warm_start=False, status=_from_extras("status")),
+    "cvxopt": BackendProfile(
+        lambda eps: {"abstol": eps, "reltol": eps, "feastol": eps, "refinement": 2},
+        iteration_limit="maxiters", warm_start=True, status=_from_extras("status"),
+        iterations=_from_extras("iterations"), cost_floor=1e-12),
+    "daqp": BackendProfile(
+        lambda eps: {"primal_tol": eps, "dual_tol": min(eps, 1e-12), "eta_prox": 1e-2 * eps},
+        iteration_limit="iter_limit", warm_start=True),
+    "osqp": BackendProfile(
+        lambda eps: {"eps_abs": eps, "eps_rel": eps, "polishing": True,
+                     "polish_refine_iter": 10, "raise_error": False},
+        iteration_limit="max_iter", warm_start=True, status=_from_info("status"),
+        iterations=_from_info("iter")),
+    "piqp": BackendProfile(
+        lambda eps: {"eps_abs": eps, "eps_rel": eps, "check_duality_gap": True,
+                     "eps_duality_gap_abs": eps, "eps_duality_gap_rel": eps},
+        iteration_limit="max_iter", warm_start=False, status=_from_info("status"),
+        iterations=_from_info("iter")),
+    "proxqp": BackendProfile(
+        lambda eps: {"eps_abs": eps, "eps_rel": eps, "check_duality_gap": True,
+                     "eps_duality_gap_abs": eps, "eps_duality_gap_rel": eps},
+        iteration_limit="max_iter", warm_start=True, status=_from_info("status"),
+        iterations=_from_info("iter")),
+    "quadprog": BackendProfile(
+        lambda eps: {}, iteration_limit=None, warm_start=False,
+        iterations=_from_extras("iterations"), cost_floor=1e-12),
+})
+"""Supported backends by qpsolvers keyword."""
+
+SUPPORTED_BACKENDS: tuple[str, ...] = tuple(sorted(BACKENDS))
+"""Backends whose tolerances wbc knows how to set."""
+
+TOLERANCE_OPTIONS: Mapping[str, Callable[[float], dict[str, Any]]] = MappingProxyType(
+    {name: profile.tolerance_options for name, profile in BACKENDS.items()})
+"""Backend keyword → options implementing a tolerance ε."""
+
+WARM_START_BACKENDS: frozenset[str] = frozenset(
+    name for name, profile in BACKENDS.items() if profile.warm_start)
+"""Backends that use a primal initial guess (``initvals``); the others ignore it."""
+
+
+def available_backends() -> list[str]:
+    """Supported backends installed in this environment, sorted by keyword."""
+    installed = set(qpsolvers.available_solvers)
+    return [backend for backend in SUPPORTED_BACKENDS if backend in installed]
