@@ -98,15 +98,8 @@ def test_bad_joint_names_and_targets_fail_early(icub):
         JointTask("bad", ["l_knee"], level=-1)
 
 
-def test_objective_carries_the_terms_and_the_weight_at_t(arm):
-    from tests.tasks.conftest import PointLayout
+def test_the_weight_at_t_follows_its_schedule(arm):
     from wbc.tasks import WeightSchedule
 
-    arm.update(np.array([0.1, 0.2, 0.3]), np.zeros(3))
     task = JointTask("arm", target=np.zeros(3), weight=WeightSchedule.transition(1e-2, 1.0, 0.0, 1.0))
-    layout = PointLayout(arm)
-    objective = task.objective(arm, layout, 0.5)
-    matrix, vector = task.terms(arm, layout, 0.5)
-    np.testing.assert_array_equal(objective.A, matrix)
-    np.testing.assert_array_equal(objective.b, vector)
-    assert objective.weight == pytest.approx(1e-1) and objective.name == "arm"
+    assert task.weight_at(0.5) == pytest.approx(1e-1)  # geometric midpoint (Eq. 2.50)

@@ -3,8 +3,9 @@
 A concrete task only says what it controls (:meth:`Task.task_matrix`: E over the
 decision vector X, the goal f, and the Jacobian J that defines its task-space
 inertia Λ = (J M⁻¹ Jᵀ)⁻¹). The base class turns them once into the cost terms
-A = K_N K_H E, b = K_N K_H f, and an :class:`~wbc.solvers.Objective` of weight ω(t),
-whose cost in a weighted sum is ω² ‖A X − b‖² (Algorithm 6).
+A = K_N K_H E, b = K_N K_H f (:meth:`Task.terms`) and gives the weight ω(t)
+(:meth:`Task.weight_at`); the cost in a weighted sum is ω² ‖A X − b‖² (Algorithm 6).
+Tasks know nothing of solvers: ``wbc.lqp`` turns the terms into QP objectives.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.exceptions import ConfigError
-from wbc.solvers import Objective
 from wbc.tasks.homogenization import check_homogenization, check_normalization, task_scaling
 from wbc.tasks.layout import DecisionLayout
 from wbc.tasks.weight_schedule import WeightSchedule
@@ -135,11 +135,6 @@ class Task(ABC):
             model.mass_matrix_inverse, jacobian, self.homogenization, self.normalization
         )
         return scaling @ matrix, scaling @ goal
-
-    def objective(self, model: RobotModel, layout: DecisionLayout, t: float) -> Objective:
-        """The task as a QP objective of weight ω(t), over X."""
-        matrix, vector = self.terms(model, layout, t)
-        return Objective(matrix, vector, weight=self.weight_at(t), name=self.name)
 
     def __repr__(self) -> str:
         state = "active" if self.active else "inactive"
