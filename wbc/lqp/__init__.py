@@ -5,7 +5,7 @@ problem assembly and :class:`LQPController` (chapter 2).
 from wbc.lqp.anticipation import upper_acceleration_bound
 from wbc.lqp.avoidance import ObstacleAvoidance
 from wbc.lqp.closures import BilateralClosure
-from wbc.lqp.constraint import Constraint
+from wbc.lqp.constraint import Constraint, Interaction
 from wbc.lqp.contacts import PointContact, friction_cone_facets, friction_cone_generators
 from wbc.lqp.controller import LQPController, default_settings
 from wbc.lqp.decision_vector import DecisionVector
@@ -24,6 +24,7 @@ __all__ = [
     "EquationOfMotion",
     "Formalism",
     "FullFormalism",
+    "Interaction",
     "JointLimits",
     "LQPController",
     "LQPProblem",

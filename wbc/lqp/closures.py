@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.exceptions import ConfigError
-from wbc.lqp.constraint import Constraint
+from wbc.lqp.constraint import Interaction
 from wbc.model.shapes import WORLD_FRAME
 
 if TYPE_CHECKING:
@@ -28,7 +28,7 @@ if TYPE_CHECKING:
 CLOSURE_KINDS = {"position": 3, "pose": 6}
 
 
-class BilateralClosure(Constraint):
+class BilateralClosure(Interaction):
     """Frame ``frame`` held on ``other_frame`` (default: the world).
 
     Args:
@@ -48,7 +48,7 @@ class BilateralClosure(Constraint):
         kind: str = "position",
         closed: bool = True,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, closed)
         if kind not in CLOSURE_KINDS:
             raise ConfigError(f"closure {name!r}: kind must be one of {tuple(CLOSURE_KINDS)}, got {kind!r}")
         if frame == WORLD_FRAME:
@@ -58,7 +58,6 @@ class BilateralClosure(Constraint):
         self.frame = frame
         self.other_frame = other_frame
         self.kind = kind
-        self.closed = bool(closed)
 
     @property
     def wrench_size(self) -> int:
@@ -68,12 +67,6 @@ class BilateralClosure(Constraint):
         for frame in (self.frame, self.other_frame):
             if frame != WORLD_FRAME:
                 model.frame_id(frame)
-
-    def open(self) -> None:
-        self.closed = False
-
-    def close(self) -> None:
-        self.closed = True
 
     def _rows(self, model: RobotModel, frame: str, kind: str) -> np.ndarray | None:
         if frame == WORLD_FRAME:
@@ -101,13 +94,6 @@ class BilateralClosure(Constraint):
         """[J_a − J_b 0] X = −(J̇_a − J̇_b) q̇."""
         matrix[:, layout.acceleration] = self.jacobian(model)
         np.negative(self.drift(model), out=vector)
-
-    def tighten_bounds(self, model, layout, lower, upper) -> None:
-        """An open closure transmits no wrench."""
-        if not self.closed:
-            columns = layout.wrench(self.name)
-            lower[columns] = 0.0
-            upper[columns] = 0.0
 
     def __repr__(self) -> str:
         state = "closed" if self.closed else "open"

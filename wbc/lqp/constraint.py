@@ -56,3 +56,32 @@ class Constraint:
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r})"
+
+
+class Interaction(Constraint):
+    """A contact or closure: a wrench in X that is free when closed and zero when open.
+
+    Opening and closing keeps the decision vector's layout (the wrench columns stay);
+    an open interaction bounds its wrench to 0 (§2.3.6.2).
+    """
+
+    wrench_size: int
+
+    def __init__(self, name: str, closed: bool = True) -> None:
+        super().__init__(name)
+        self.closed = bool(closed)
+
+    def open(self) -> None:
+        self.closed = False
+
+    def close(self) -> None:
+        self.closed = True
+
+    def tighten_bounds(
+        self, model: RobotModel, layout: DecisionVector, lower: np.ndarray, upper: np.ndarray
+    ) -> None:
+        """An open interaction transmits no wrench: w = 0."""
+        if not self.closed:
+            columns = layout.wrench(self.name)
+            lower[columns] = 0.0
+            upper[columns] = 0.0

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.exceptions import ConfigError
-from wbc.lqp.constraint import Constraint
+from wbc.lqp.constraint import Interaction
 from wbc.model.shapes import normal_basis
 
 if TYPE_CHECKING:
@@ -66,7 +66,7 @@ def friction_cone_facets(mu: float, normal: np.ndarray, npan: int = DEFAULT_FACE
     return outward - mu * np.cos(np.pi / npan) * basis[:, 2]
 
 
-class PointContact(Constraint):
+class PointContact(Interaction):
     """A frictional point contact at model frame ``frame`` (Eq. 2.10).
 
     Args:
@@ -91,7 +91,7 @@ class PointContact(Constraint):
         npan: int = DEFAULT_FACETS,
         closed: bool = True,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, closed)
         self.frame = frame
         self.mu = float(mu)
         if not np.isfinite(self.mu) or self.mu < 0.0:
@@ -101,16 +101,9 @@ class PointContact(Constraint):
         self.npan = int(npan)
         self.normal = _unit_normal(f"contact {name!r}", normal)
         self.facets = friction_cone_facets(self.mu, self.normal, self.npan)
-        self.closed = bool(closed)
 
     def bind(self, model: RobotModel, layout: DecisionVector) -> None:
         model.frame_id(self.frame)  # raises UnknownNameError listing the frames
-
-    def open(self) -> None:
-        self.closed = False
-
-    def close(self) -> None:
-        self.closed = True
 
     def jacobian(self, model: RobotModel) -> np.ndarray:
         """J_c [3 × nv]: the point's world velocity is J_c q̇."""
@@ -136,13 +129,6 @@ class PointContact(Constraint):
     def write_inequalities(self, model, layout, matrix, vector) -> None:
         """[0 C S_w] X ≤ 0."""
         matrix[:, layout.wrench(self.name)] = self.facets
-
-    def tighten_bounds(self, model, layout, lower, upper) -> None:
-        """An open contact transmits no force: w = 0."""
-        if not self.closed:
-            columns = layout.wrench(self.name)
-            lower[columns] = 0.0
-            upper[columns] = 0.0
 
     def __repr__(self) -> str:
         state = "closed" if self.closed else "open"
