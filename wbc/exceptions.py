@@ -57,3 +57,7 @@ class QPError(WbcError):
 
 class UnknownBackendError(QPError, UnknownNameError):
     """A QP backend that is not supported by wbc or not installed."""
+
+
+class NoSupportError(WbcError, ValueError):
+    """Contact forces that do not push on the floor: the ZMP does not exist."""

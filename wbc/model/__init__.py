@@ -18,6 +18,7 @@ from wbc.model.shapes import (
     shape_distance,
     shape_pose,
 )
+from wbc.model.support import SupportPolygon, zmp_from_point_forces
 
 __all__ = [
     "Box",
@@ -33,6 +34,7 @@ __all__ = [
     "SceneObject",
     "Shape",
     "Sphere",
+    "SupportPolygon",
     "check_pair",
     "example_robot_data_share",
     "icub_urdf",
@@ -41,4 +43,5 @@ __all__ = [
     "point_jacobian",
     "shape_distance",
     "shape_pose",
+    "zmp_from_point_forces",
 ]
