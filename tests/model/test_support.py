@@ -116,7 +116,8 @@ def test_collinear_points_make_a_segment_with_no_interior():
 
 def test_hull_of_the_icub_soles_contains_the_feet_centres(icub):
     icub.update(icub.configuration(), np.zeros(icub.nv))
-    corners = np.array([icub.frame_position(name) for feet in FOOT_CONTACTS.values() for name in feet])
+    names = [name for feet in FOOT_CONTACTS.values() for name in feet]
+    corners = np.array([icub.frame_position(name) for name in names])
     polygon = SupportPolygon.from_points(corners)
     for sole in FOOT_CONTACTS:
         assert polygon.signed_distance(icub.frame_position(sole)) > 0.02

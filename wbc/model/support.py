@@ -117,7 +117,8 @@ class SupportPolygon:
         relative = planar[:, None, :] - self._edge_start[None, :, :]
         squared = np.einsum("ij,ij->i", self._edge, self._edge)
         with np.errstate(invalid="ignore", divide="ignore"):
-            ratio = np.where(squared > 0.0, np.einsum("nij,ij->ni", relative, self._edge) / squared, 0.0)
+            along = np.einsum("nij,ij->ni", relative, self._edge)
+            ratio = np.where(squared > 0.0, along / squared, 0.0)
         ratio = np.clip(ratio, 0.0, 1.0)
         gap = relative - ratio[:, :, None] * self._edge[None, :, :]
         return np.sqrt(np.einsum("nij,nij->ni", gap, gap)).min(axis=1)
@@ -132,7 +133,8 @@ class SupportPolygon:
         planar = _points_array("p", array[None, :] if single else array, (2, 3))[:, :2]
         distance = self._boundary_distance(planar)
         if not self._degenerate:
-            offsets = np.einsum("nij,ij->ni", planar[:, None, :] - self._edge_start[None], self._inward)
+            relative = planar[:, None, :] - self._edge_start[None]
+            offsets = np.einsum("nij,ij->ni", relative, self._inward)
             inside = np.all(offsets >= 0.0, axis=1)
             distance = np.where(inside, offsets.min(axis=1), -distance)
         else:

@@ -25,6 +25,14 @@ from wbc.tasks.trajectory import (
 )
 from wbc.tasks.weight_schedule import WeightSchedule
 from wbc.tasks.wrench_task import WrenchTask
+from wbc.tasks.zmp_preview import (
+    ConstantZMP,
+    PreviewPrediction,
+    SinusoidalZMP,
+    ZMPPreviewController,
+    ZMPPreviewTask,
+    ZMPReference,
+)
 
 __all__ = [
     "COMPONENTS",
@@ -35,6 +43,7 @@ __all__ = [
     "POSITION",
     "AccelerationTask",
     "CoMTask",
+    "ConstantZMP",
     "ContactForceTask",
     "DecisionLayout",
     "ForcePIServo",
@@ -42,13 +51,18 @@ __all__ = [
     "JointTask",
     "MinimumJerkTrajectory",
     "PDServo",
+    "PreviewPrediction",
     "SampledTrajectory",
     "Setpoint",
+    "SinusoidalZMP",
     "Task",
     "TorqueTask",
     "Trajectory",
     "TrajectoryPoint",
     "WeightSchedule",
     "WrenchTask",
+    "ZMPPreviewController",
+    "ZMPPreviewTask",
+    "ZMPReference",
     "task_scaling",
 ]
