@@ -11,6 +11,7 @@ from scipy.spatial import ConvexHull
 
 from wbc.exceptions import ConfigError, DimensionError
 from wbc.tasks.walking_pattern import StepParameters, WalkingPattern, yaw_of
+from wbc.tasks.zmp_preview import ZMPReference
 
 #: The iCub's standing soles: facing −x (yaw π), left foot at −y.
 HEADING = math.pi
@@ -160,10 +161,11 @@ def test_zmp_reference_is_smooth_inside_the_supports_from_and_to_mid_feet(goal, 
 
 
 def test_zmp_window_samples_ahead_and_holds_beyond_the_end():
+    assert isinstance(_goto(START).zmp_reference, ZMPReference)
     pattern = _goto(START + 0.2 * FORWARD)
     window = pattern.zmp_reference.window(1.2, 50, 0.01)
     assert window.shape == (50, 2)
-    assert np.allclose(window[7], pattern.zmp_reference(1.27), atol=1e-12)
+    assert np.allclose(window[7], pattern.zmp_reference(1.28), atol=1e-12)  # t + 8 dt
     beyond = pattern.zmp_reference.window(pattern.end_time - 0.5, 200, 0.01)
     assert np.allclose(beyond[-100:], pattern.final_mid_feet, atol=1e-12)
 

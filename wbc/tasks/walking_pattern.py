@@ -147,8 +147,8 @@ class FootstepZMPReference:
         self._delta = np.array([phase.zmp_end - phase.zmp_start for phase in phases])
 
     def window(self, t: float, n: int, dt: float) -> np.ndarray:
-        """ZMP reference at t, t + dt, …, t + (n − 1) dt [m], shape (n, 2)."""
-        return self.sample(t + dt * np.arange(int(n)))
+        """ZMP reference at t + dt, t + 2 dt, …, t + n dt [m], shape (n, 2)."""
+        return self.sample(t + dt * np.arange(1, int(n) + 1))
 
     def sample(self, times: np.ndarray) -> np.ndarray:
         """ZMP reference at each of ``times`` [s], shape (len(times), 2)."""
