@@ -14,6 +14,7 @@ from wbc.tasks.homogenization import HOMOGENIZATIONS, NORMALIZATIONS, task_scali
 from wbc.tasks.joint_task import JointTask
 from wbc.tasks.layout import DecisionLayout
 from wbc.tasks.servo import ForcePIServo, PDServo
+from wbc.tasks.swing_trajectory import FootPath, SwingFootTrajectory
 from wbc.tasks.task import Task
 from wbc.tasks.torque_task import TorqueTask
 from wbc.tasks.trajectory import (
@@ -22,6 +23,14 @@ from wbc.tasks.trajectory import (
     Setpoint,
     Trajectory,
     TrajectoryPoint,
+)
+from wbc.tasks.walking import ContactEvent, ContactSwitch, Walking
+from wbc.tasks.walking_pattern import (
+    Footstep,
+    FootstepZMPReference,
+    StepParameters,
+    SupportPhase,
+    WalkingPattern,
 )
 from wbc.tasks.weight_schedule import WeightSchedule
 from wbc.tasks.wrench_task import WrenchTask
@@ -44,8 +53,13 @@ __all__ = [
     "AccelerationTask",
     "CoMTask",
     "ConstantZMP",
+    "ContactEvent",
     "ContactForceTask",
+    "ContactSwitch",
     "DecisionLayout",
+    "FootPath",
+    "Footstep",
+    "FootstepZMPReference",
     "ForcePIServo",
     "FrameTask",
     "JointTask",
@@ -55,10 +69,15 @@ __all__ = [
     "SampledTrajectory",
     "Setpoint",
     "SinusoidalZMP",
+    "StepParameters",
+    "SupportPhase",
+    "SwingFootTrajectory",
     "Task",
     "TorqueTask",
     "Trajectory",
     "TrajectoryPoint",
+    "Walking",
+    "WalkingPattern",
     "WeightSchedule",
     "WrenchTask",
     "ZMPPreviewController",

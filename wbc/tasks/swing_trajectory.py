@@ -24,6 +24,9 @@ from wbc.exceptions import ConfigError
 from wbc.tasks.trajectory import TrajectoryPoint
 
 _VERTICAL = np.array([0.0, 0.0, 1.0])
+#: Times within this of a lift-off or touch-down count as that instant [s] (control
+#: times accumulate rounding errors: 100 steps of 0.01 s are not exactly 1 s).
+TIME_TOLERANCE = 1e-9
 
 
 def _quintic(tau: float) -> tuple[float, float, float]:
@@ -113,9 +116,9 @@ class FootPath:
         self._zero = np.zeros(6)
 
     def swing_at(self, t: float) -> SwingFootTrajectory | None:
-        """The swing under way at ``t`` [s], or None when the sole is on the ground."""
-        index = int(np.searchsorted(self._starts, t, side="right")) - 1
-        if index >= 0 and t < self.swings[index].t_end:
+        """The swing under way at ``t`` [s] (lift-off included, touch-down excluded), or None."""
+        index = int(np.searchsorted(self._starts, t + TIME_TOLERANCE, side="right")) - 1
+        if index >= 0 and t < self.swings[index].t_end - TIME_TOLERANCE:
             return self.swings[index]
         return None
 

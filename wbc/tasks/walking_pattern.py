@@ -25,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.exceptions import ConfigError, DimensionError
-from wbc.tasks.swing_trajectory import FootPath, SwingFootTrajectory
+from wbc.tasks.swing_trajectory import TIME_TOLERANCE, FootPath, SwingFootTrajectory
 
 FEET: tuple[str, ...] = ("left", "right")
 STARTING_FEET: tuple[str, ...] = ("auto", *FEET)
@@ -273,7 +273,7 @@ class WalkingPattern:
     def phase_at(self, t: float) -> SupportPhase:
         """The support phase at ``t`` [s] (the first before the start, the last after the end)."""
         for phase in self.phases:
-            if t < phase.end:
+            if t < phase.end - TIME_TOLERANCE:
                 return phase
         return self.phases[-1]
 
