@@ -4,6 +4,7 @@ problem assembly and :class:`LQPController` (chapter 2).
 
 from wbc.lqp.anticipation import upper_acceleration_bound
 from wbc.lqp.avoidance import ObstacleAvoidance
+from wbc.lqp.behaviour import Behaviour, BehaviourController
 from wbc.lqp.closures import BilateralClosure
 from wbc.lqp.constraint import Constraint, Interaction
 from wbc.lqp.contacts import PointContact, friction_cone_facets, friction_cone_generators
@@ -17,6 +18,8 @@ from wbc.lqp.solution import ControlSolution
 
 __all__ = [
     "ActionFormalism",
+    "Behaviour",
+    "BehaviourController",
     "BilateralClosure",
     "Constraint",
     "ControlSolution",
