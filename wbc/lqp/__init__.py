@@ -15,6 +15,7 @@ from wbc.lqp.formalism import ActionFormalism, Formalism, FullFormalism, make_fo
 from wbc.lqp.limits import JointLimits, TorqueLimits, TorqueRateLimit
 from wbc.lqp.problem import LQPProblem, ProblemBuilder
 from wbc.lqp.solution import ControlSolution
+from wbc.lqp.zmp import planned_support_polygon, planned_zmp
 
 __all__ = [
     "ActionFormalism",
@@ -40,5 +41,7 @@ __all__ = [
     "friction_cone_facets",
     "friction_cone_generators",
     "make_formalism",
+    "planned_support_polygon",
+    "planned_zmp",
     "upper_acceleration_bound",
 ]

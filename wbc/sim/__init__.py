@@ -10,6 +10,7 @@ from wbc.sim.joint_limits import JointLimits
 from wbc.sim.observers import EnergyMonitor, Observer, PerfMonitor
 from wbc.sim.soft_finger_contact import SoftFingerContact
 from wbc.sim.world import World, simulate
+from wbc.sim.zmp_monitor import ZMPMonitor, measured_zmp
 
 __all__ = [
     "BallAndSocketConstraint",
@@ -33,5 +34,7 @@ __all__ = [
     "TorqueController",
     "WeightController",
     "World",
+    "ZMPMonitor",
+    "measured_zmp",
     "simulate",
 ]
