@@ -5,17 +5,26 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.lqp.conftest import BACKENDS, FOOT_POINTS, foot_contacts, settings, standing_configuration
+from tests.lqp.conftest import (
+    BACKENDS,
+    FOOT_POINTS,
+    foot_contacts,
+    settings,
+    standing_configuration,
+)
 from wbc.exceptions import ConfigError
 from wbc.lqp import LQPController, planned_support_polygon, planned_zmp
 from wbc.model.icub import FOOT_CONTACTS
 from wbc.tasks import JointTask
 
-CVXOPT = pytest.mark.xfail(strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)")
+CVXOPT = pytest.mark.xfail(
+    strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)"
+)
 
 
 def _standing_controller(model, backend):
-    return LQPController(model, [JointTask("posture", kp=10.0)], foot_contacts(), settings=settings(backend))
+    posture = JointTask("posture", kp=10.0)
+    return LQPController(model, [posture], foot_contacts(), settings=settings(backend))
 
 
 @pytest.mark.parametrize(

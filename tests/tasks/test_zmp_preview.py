@@ -209,11 +209,13 @@ def test_the_task_builds_the_com_rows_of_the_qp(icub):
     layout = PointLayout(icub)
     matrix, goal, jacobian = task.task_matrix(icub, layout, 0.0)
     state = np.vstack([icub.com()[:2], icub.com_velocity()[:2], np.zeros(2)])
-    expected = controller.next_acceleration(state, task._window(0.0))
+    window = task.reference.window(0.0, controller.n_preview, controller.dt)
+    expected = controller.next_acceleration(state, window)
     assert np.allclose(jacobian, icub.com_jacobian()[:2])
     assert np.allclose(goal, expected - icub.com_drift()[:2], atol=1e-12)
     assert expected[1] > 0.0 and abs(expected[0]) < 1e-9  # towards the reference
     assert np.allclose(task.desired, expected)
+    assert np.allclose(task.reference_zmp(0.0), icub.com()[:2] + [0.0, 0.01])
 
 
 def test_task_options_are_checked():

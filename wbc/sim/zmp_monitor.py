@@ -87,7 +87,8 @@ class ZMPMonitor:
         zmp, polygon = measure
         self._zmp.append(zmp)
         self._margin.append(float(polygon.signed_distance(zmp)))
-        self._supports.append(int(sum(c.normal_force > self.min_normal_force for c in self.contacts)))
+        loaded = sum(c.normal_force > self.min_normal_force for c in self.contacts)
+        self._supports.append(int(loaded))
 
     def update(self, dt: float) -> None:
         self.record(self._world.t)

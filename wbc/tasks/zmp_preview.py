@@ -287,7 +287,10 @@ class ZMPPreviewTask(CoMTask):
         raise ConfigError(f"task {self.name!r} follows a ZMP reference: use set_reference")
 
     def reset(self) -> None:
-        """Forget c̈_p and the preview state (the next evaluation restarts from the CoM)."""
+        """Forget c̈_p and the preview state (the next evaluation restarts from the CoM).
+
+        Call it when the task is (re)activated after a pause: a stale c̈_p would jerk.
+        """
         self.preview_state: np.ndarray | None = None  # C used by the last step, (3, 2)
         self.desired: np.ndarray = np.zeros(2)  # last ẗ_des [m/s²]
         self._time: float | None = None
