@@ -291,7 +291,8 @@ class ZMPPreviewTask(CoMTask):
 
         Call it when the task is (re)activated after a pause: a stale c̈_p would jerk.
         """
-        self.preview_state: np.ndarray | None = None  # C used by the last step, (3, 2)
+        # (3, 2): "measured", the C_0 of the last step; "model", the LIPM one period ahead
+        self.preview_state: np.ndarray | None = None
         self.desired: np.ndarray = np.zeros(2)  # last ẗ_des [m/s²]
         self._time: float | None = None
 
