@@ -128,3 +128,22 @@ def test_from_points_rejects_bad_shapes():
         SupportPolygon.from_points(np.ones((3, 4)))
     with pytest.raises(DimensionError, match="points"):
         SupportPolygon.from_points(np.ones((0, 2)))
+
+
+def test_signed_distance_agrees_with_a_triangulation_of_the_hull(rng):
+    from scipy.spatial import Delaunay
+
+    for _ in range(10):
+        polygon = SupportPolygon.from_points(rng.uniform(-0.2, 0.2, (8, 2)))
+        probes = rng.uniform(-0.3, 0.3, (100, 2))
+        distance = polygon.signed_distance(probes)
+        inside = Delaunay(polygon.vertices).find_simplex(probes) >= 0
+        clear = np.abs(distance) > 1e-9
+        assert np.array_equal(distance[clear] > 0.0, inside[clear])
+        # |distance| is the distance to the boundary, sampled densely along the edges
+        s = np.linspace(0.0, 1.0, 1001)[:, None, None]  # edges ≤ 0.57 m: spacing ≤ 0.6 mm
+        edges = polygon.vertices + s * (np.roll(polygon.vertices, -1, axis=0) - polygon.vertices)
+        samples = edges.reshape(-1, 2)
+        nearest = np.linalg.norm(probes[:, None, :] - samples[None], axis=2).min(axis=1)
+        assert np.all(nearest - np.abs(distance) >= -1e-12)  # never beyond the boundary
+        assert np.allclose(np.abs(distance), nearest, atol=3e-4)
