@@ -1,4 +1,4 @@
-"""Behaviours act on the LQP controller before each of its steps (the walking's contact schedule)."""
+"""Behaviours act on the LQP controller before each of its steps (the walking's contacts)."""
 
 from __future__ import annotations
 

@@ -50,7 +50,8 @@ def test_velocity_and_acceleration_are_the_derivatives_of_the_pose(swing):
         central = 0.5 * (_twist_between(before.position, point.position, h)
                          + _twist_between(point.position, after.position, h))
         assert np.allclose(point.velocity, central, atol=1e-6)
-        assert np.allclose(point.acceleration, (after.velocity - before.velocity) / (2 * h), atol=1e-5)
+        derivative = (after.velocity - before.velocity) / (2 * h)
+        assert np.allclose(point.acceleration, derivative, atol=1e-5)
 
 
 def test_orientation_turns_about_one_vertical_axis(swing):
@@ -61,7 +62,8 @@ def test_orientation_turns_about_one_vertical_axis(swing):
 
 def test_foot_path_holds_between_swings():
     second = SwingFootTrajectory(TOUCH_DOWN, LIFT_OFF, T0 + 1.0, DURATION, HEIGHT)
-    path = FootPath(LIFT_OFF, [SwingFootTrajectory(LIFT_OFF, TOUCH_DOWN, T0, DURATION, HEIGHT), second])
+    first = SwingFootTrajectory(LIFT_OFF, TOUCH_DOWN, T0, DURATION, HEIGHT)
+    path = FootPath(LIFT_OFF, [first, second])
     assert path.swing_at(0.5) is None and path.swing_at(T0 + 0.1) is not None
     assert path.swing_at(T0 + DURATION + 0.1) is None and path.swing_at(T0 + 1.2) is second
     assert np.allclose(path(0.0).position.homogeneous, LIFT_OFF.homogeneous)
@@ -69,7 +71,8 @@ def test_foot_path_holds_between_swings():
     assert np.allclose(held.position.homogeneous, TOUCH_DOWN.homogeneous)
     assert np.allclose(held.velocity, 0.0) and np.allclose(held.acceleration, 0.0)
     with pytest.raises(ConfigError, match="overlap"):
-        FootPath(LIFT_OFF, [second, SwingFootTrajectory(LIFT_OFF, TOUCH_DOWN, T0 + 1.1, DURATION, HEIGHT)])
+        late = SwingFootTrajectory(LIFT_OFF, TOUCH_DOWN, T0 + 1.1, DURATION, HEIGHT)
+        FootPath(LIFT_OFF, [second, late])
 
 
 @pytest.mark.parametrize("duration, height", [(0.0, 0.01), (0.5, -0.01), (np.nan, 0.01)])

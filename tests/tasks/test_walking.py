@@ -1,4 +1,4 @@
-"""The walking behaviour: its tasks, and the contact schedule it applies at lift-off and touch-down."""
+"""The walking behaviour: its tasks, and the contacts it opens and closes at each step."""
 
 from __future__ import annotations
 

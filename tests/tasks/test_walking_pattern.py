@@ -114,7 +114,8 @@ def test_no_motion_no_steps():
 
 
 def test_schedule_times_follow_step_time_and_ratio():
-    parameters = dict(step_time=0.8, ratio=0.7, initial_double_support=0.5, final_double_support=0.7)
+    parameters = dict(step_time=0.8, ratio=0.7, initial_double_support=0.5,
+                      final_double_support=0.7)
     pattern = WalkingPattern.goto(LEFT, RIGHT, START + 0.2 * FORWARD, None,
                                   StepParameters(**parameters), start_time=2.0)
     phases = pattern.phases

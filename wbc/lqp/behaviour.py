@@ -31,10 +31,12 @@ class BehaviourController:
 
     def __init__(self, controller: LQPController, behaviours: Sequence[Behaviour]) -> None:
         if not isinstance(controller, LQPController):
-            raise ConfigError(f"controller must be an LQPController, got {type(controller).__name__}")
+            raise ConfigError(
+                f"controller must be an LQPController, got {type(controller).__name__}")
         for behaviour in behaviours:
             if not isinstance(behaviour, Behaviour):
-                raise ConfigError(f"a behaviour needs update(t, controller), got {type(behaviour).__name__}")
+                raise ConfigError(
+                    f"a behaviour needs update(t, controller), got {type(behaviour).__name__}")
         self.controller = controller
         self.behaviours = tuple(behaviours)
         self.name = controller.name

@@ -46,7 +46,7 @@ class ContactSwitch(Protocol):
 
 @dataclass(frozen=True)
 class ContactEvent:
-    """A change of the contact schedule: ``foot`` ``"lift_off"`` or ``"touch_down"`` at ``time`` [s]."""
+    """A change of the contact schedule: ``foot``, ``"lift_off"``/``"touch_down"``, ``time`` [s]."""
 
     time: float
     foot: str
@@ -95,10 +95,12 @@ class Walking:
     ) -> None:
         self.model = model
         self.soles = dict(soles or ICUB_SOLES)
-        self.sole_contacts = {foot: tuple(names) for foot, names in (sole_contacts or ICUB_SOLE_CONTACTS).items()}
+        contacts = sole_contacts or ICUB_SOLE_CONTACTS
+        self.sole_contacts = {foot: tuple(names) for foot, names in contacts.items()}
         for label, mapping in (("soles", self.soles), ("sole_contacts", self.sole_contacts)):
             if set(mapping) != set(FEET):
-                raise ConfigError(f"walking {label} must name exactly the feet {FEET}, got {sorted(mapping)}")
+                raise ConfigError(
+                    f"walking {label} must name exactly the feet {FEET}, got {sorted(mapping)}")
         for sole in self.soles.values():
             if not model.has_frame(sole):
                 raise UnknownNameError("frame", sole, model.frame_names)
@@ -111,7 +113,8 @@ class Walking:
         self.com_task = ZMPPreviewTask(f"{name}_com", self.preview, ConstantZMP(mid_feet),
                                        tracking=tracking, kp=com_kp, weight=weight)
         self.foot_tasks = {
-            foot: FrameTask(f"{name}_{sole}", sole, kp=foot_kp, kd=foot_kd, weight=weight, active=False)
+            foot: FrameTask(f"{name}_{sole}", sole, kp=foot_kp, kd=foot_kd, weight=weight,
+                            active=False)
             for foot, sole in self.soles.items()
         }
         self.pattern: WalkingPattern | None = None

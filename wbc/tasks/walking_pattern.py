@@ -87,11 +87,14 @@ class StepParameters:
                      "initial_double_support", "final_double_support"):
             _positive(name, getattr(self, name))
         if not (math.isfinite(self.height) and self.height >= 0.0):
-            raise ConfigError(f"step parameter height must be finite and non-negative, got {self.height}")
+            raise ConfigError(
+                f"step parameter height must be finite and non-negative, got {self.height}")
         if not 0.0 < self.ratio < 1.0:
-            raise ConfigError(f"step parameter ratio (single/step time) must be in (0, 1), got {self.ratio}")
+            raise ConfigError(
+                f"step parameter ratio (single/step time) must be in (0, 1), got {self.ratio}")
         if self.starting_foot not in STARTING_FEET:
-            raise ConfigError(f"starting_foot must be one of {STARTING_FEET}, got {self.starting_foot!r}")
+            raise ConfigError(
+                f"starting_foot must be one of {STARTING_FEET}, got {self.starting_foot!r}")
 
     @property
     def single_support_time(self) -> float:
@@ -116,7 +119,8 @@ class SupportPhase:
     """A phase of the support schedule, [start, end) [s].
 
     ``stance`` is the foot carrying the robot in single support (None in double support),
-    ``swing`` the foot in the air; the ZMP reference goes from ``zmp_start`` to ``zmp_end`` (2,) [m].
+    ``swing`` the foot in the air; the ZMP reference goes from ``zmp_start`` to ``zmp_end``
+    (2,) [m].
     """
 
     start: float
@@ -153,7 +157,8 @@ class FootstepZMPReference:
     def sample(self, times: np.ndarray) -> np.ndarray:
         """ZMP reference at each of ``times`` [s], shape (len(times), 2)."""
         times = np.asarray(times, dtype=float).reshape(-1)
-        index = np.clip(np.searchsorted(self._starts, times, side="right") - 1, 0, len(self.phases) - 1)
+        index = np.searchsorted(self._starts, times, side="right") - 1
+        index = np.clip(index, 0, len(self.phases) - 1)
         tau = np.clip((times - self._starts[index]) / self._durations[index], 0.0, 1.0)
         shape = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
         return self._from[index] + shape[:, None] * self._delta[index]
@@ -259,8 +264,10 @@ class WalkingPattern:
             first_double = p.initial_double_support if index == 0 else double
             phases.append(SupportPhase(time, time + first_double, None, None, zmp, stance_centre))
             time += first_double
-            swings[step.foot].append(SwingFootTrajectory(poses[step.foot], step.pose, time, single, p.height))
-            phases.append(SupportPhase(time, time + single, stance, step.foot, stance_centre, stance_centre))
+            swings[step.foot].append(
+                SwingFootTrajectory(poses[step.foot], step.pose, time, single, p.height))
+            phases.append(
+                SupportPhase(time, time + single, stance, step.foot, stance_centre, stance_centre))
             time += single
             poses[step.foot] = step.pose
             zmp = stance_centre
