@@ -14,11 +14,8 @@ from tests.lqp.conftest import BACKENDS, foot_contacts, settings, standing_confi
 from wbc.lqp import LQPController
 from wbc.tasks import FrameTask, JointTask
 
-#: cvxopt's chol2 KKT solver rejects the iCub QPs (see test_consistency).
-CVXOPT = pytest.mark.xfail(strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)")
 #: clarabel stops at "AlmostSolved" below 1e-8 on the degenerate level 0 (3 rows over 94 variables).
 TOLERANCE = {"clarabel": 1e-8}
-PARAMS = [pytest.param(b, marks=[CVXOPT] if b == "cvxopt" else [], id=b) for b in BACKENDS]
 
 
 def _level_zero_error(model, q, v, backend, strategy, posture_goal, posture_weight=1.0):
@@ -36,7 +33,7 @@ def _level_zero_error(model, q, v, backend, strategy, posture_goal, posture_weig
     return matrix @ x - vector
 
 
-@pytest.mark.parametrize("backend", PARAMS)
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_a_feasible_level_zero_task_ignores_level_one(icub, backend):
     q = standing_configuration(icub)
     v = np.zeros(icub.nv)

@@ -17,7 +17,6 @@ from wbc.sim import TorqueController, WeightController, World
 from wbc.solvers import SolverSettings
 from wbc.tasks import JointTask
 
-CVXOPT = pytest.mark.xfail(strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)")
 
 
 def _joint_positions(model, q):
@@ -61,11 +60,7 @@ def test_arm_respects_position_velocity_and_torque_limits(heavy_arm, backend):
     assert controller.failure_count == 0
 
 
-def _icub_limits_params():
-    return [pytest.param(b, marks=[CVXOPT] if b == "cvxopt" else [], id=b) for b in BACKENDS]
-
-
-@pytest.mark.parametrize("backend", _icub_limits_params())
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_standing_icub_respects_limits_and_friction_cones(fresh_icub, backend):
     model = fresh_icub
     q0 = standing_configuration(model)

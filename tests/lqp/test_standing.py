@@ -14,7 +14,6 @@ import pytest
 from tests.lqp.conftest import BACKENDS, run_standing
 
 CI_BACKEND = "daqp"
-CVXOPT = pytest.mark.xfail(strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)")
 
 
 def _check(figures):
@@ -26,10 +25,6 @@ def _check(figures):
     assert figures["torque_ratio"] <= 1.0
 
 
-def _params(backends):
-    return [pytest.param(b, marks=[CVXOPT] if b == "cvxopt" else [], id=b) for b in backends]
-
-
 @pytest.mark.parametrize("dt, duration", [(0.01, 10.0), (0.001, 2.0)])
 def test_icub_stands_on_the_fast_backend(fresh_icub, dt, duration):
     figures = run_standing(fresh_icub, CI_BACKEND, dt, duration)
@@ -37,14 +32,14 @@ def test_icub_stands_on_the_fast_backend(fresh_icub, dt, duration):
     assert figures["failures"] == 0
 
 
-@pytest.mark.parametrize("backend", _params(b for b in BACKENDS if b != CI_BACKEND))
+@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != CI_BACKEND])
 @pytest.mark.parametrize("dt, duration", [(0.01, 1.0), (0.001, 0.2)])
 def test_icub_stands_on_every_backend_short(fresh_icub, backend, dt, duration):
     _check(run_standing(fresh_icub, backend, dt, duration))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("backend", _params(BACKENDS))
+@pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("dt, duration", [(0.01, 10.0), (0.001, 2.0)])
 def test_icub_stands_on_every_backend(fresh_icub, backend, dt, duration):
     _check(run_standing(fresh_icub, backend, dt, duration))

@@ -68,3 +68,39 @@ def two_level_problem(rng: np.random.Generator) -> tuple[Constraints, Objective,
     level1 = Objective(level1_rows, np.append(rng.uniform(-0.5, 0.5, 4), conflict),
                        name="level 1")
     return constraints, level0, level1
+
+
+def contact_shaped_problem(rng: np.random.Generator, n_points: int = 4,
+                           regularization: float = 1e-7) -> tuple:
+    """A whole-body-shaped QP in miniature, over X = [q̈ (6), point forces (3 × n_points), τ (3)].
+
+    Equation of motion M q̈ − Jᵀ f − Sᵀ τ = −n and contact J q̈ = 0 as equalities, with J
+    the (3 n_points × 6) Jacobian of points on one rigid foot (rank ≤ 6: most contact rows
+    and the force split are redundant); a task on the three actuated accelerations;
+    unilateral normal forces; |τ| ≤ 50; T0 with weight ``regularization``.
+
+    Returns:
+        (objectives, constraints): the task :class:`Objective` list and the
+        :class:`Constraints` block (dependent contact rows included).
+    """
+    nv, na = 6, 3
+    X = rng.normal(size=(nv, nv))
+    mass = X @ X.T + nv * np.eye(nv)
+    base, lever = rng.normal(size=(3, nv)), rng.normal(size=(3, nv))
+    jacobian = np.vstack([base + 0.1 * k * lever for k in range(n_points)])
+    selection = np.hstack([np.zeros((na, nv - na)), np.eye(na)])
+    nf = 3 * n_points
+    n = nv + nf + na
+    A = np.vstack([np.hstack([mass, -jacobian.T, -selection.T]),
+                   np.hstack([jacobian, np.zeros((nf, nf + na))])])
+    b = np.concatenate([rng.normal(size=nv), np.zeros(nf)])
+    G = np.zeros((n_points, n))
+    G[np.arange(n_points), nv + 3 * np.arange(n_points) + 2] = -1.0
+    lb, ub = np.full(n, -np.inf), np.full(n, np.inf)
+    lb[-na:], ub[-na:] = -50.0, 50.0
+    task = np.zeros((na, n))
+    task[:, nv - na:nv] = np.eye(na)
+    objectives = [Objective(task, rng.normal(size=na), name="joint accelerations")]
+    constraints = Constraints(n, A=A, b=b, G=G, h=np.zeros(n_points), lb=lb, ub=ub,
+                              name="dynamics and contacts")
+    return objectives, constraints

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import qpsolvers
 
+import wbc.solvers.solve as solve_module
 from tests.solvers.conftest import ACCURACY, orthonormal_rows
 from wbc import DimensionError, NonFiniteError
 from wbc.solvers import (
@@ -87,7 +88,7 @@ def test_crossed_bounds_fail_before_reaching_the_backend(backend, monkeypatch):
     def unreachable(*args, **kwargs):
         raise AssertionError("the backend must not be called")
 
-    monkeypatch.setattr(qpsolvers, "solve_problem", unreachable)
+    monkeypatch.setattr(solve_module, "call_backend", unreachable)
     problem = build_qp([Objective(np.eye(3), np.zeros(3))],
                        Constraints(3, lb=[0.0, 2.0, 0.0], ub=[1.0, 1.0, 1.0]))
     solution = solve_qp(problem, SolverSettings(backend))
@@ -141,13 +142,13 @@ def test_initial_guess_reaches_only_the_backends_that_use_it(backend, rng, monke
     problem = unit_scale_problem(rng)
     cold = solve_qp(problem, SolverSettings(backend))
     seen = []
-    original = qpsolvers.solve_problem
+    original = solve_module.call_backend
 
-    def spy(problem, solver, initvals=None, **kwargs):
+    def spy(problem, backend, initvals, options):
         seen.append(initvals)
-        return original(problem, solver, initvals=initvals, **kwargs)
+        return original(problem, backend, initvals, options)
 
-    monkeypatch.setattr(qpsolvers, "solve_problem", spy)
+    monkeypatch.setattr(solve_module, "call_backend", spy)
     guess = cold.x + 0.01
     with warnings.catch_warnings():
         warnings.simplefilter("error")

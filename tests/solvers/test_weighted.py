@@ -75,17 +75,6 @@ def test_dependent_equality_rows_are_dropped_before_solving(backend, rng):
     assert np.abs(A @ solution.x - b).max() <= 1e-8
 
 
-def test_cvxopt_needs_the_dependent_rows_dropped(rng):
-    n = 6
-    A, b = dependent_equalities(rng, n)
-    levels = [[Objective(np.eye(n), rng.normal(size=n))]]
-    settings = SolverSettings("cvxopt")
-    kept = WeightedStrategy(remove_dependent_equalities=False).solve(
-        levels, Constraints(n, A=A, b=b), settings)
-    assert not kept.success and "Rank(A) < p" in kept.status
-    assert WeightedStrategy().solve(levels, Constraints(n, A=A, b=b), settings).success
-
-
 @pytest.mark.parametrize("strategy", [WeightedStrategy, HierarchicalStrategy])
 def test_inconsistent_dependent_rows_are_reported_as_a_failure(backend, strategy):
     """x0 + x1 = 1 and 2 x0 + 2 x1 = 3: dropping one row must not hide the infeasibility."""

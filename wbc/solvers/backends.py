@@ -13,7 +13,7 @@ osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
 piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
           eps_duality_gap_abs = eps_duality_gap_rel = ε
 clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
-cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e)         maxiters
+cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e, f)      maxiters
 daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
           eta_prox = ε / 100 (d)
 quadprog  none: dual active set, exact up to rounding (e)              (none)
@@ -32,6 +32,9 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
     as on every cascade level: :func:`~wbc.solvers.solve_qp` adds 1e-12 · max diag(P)
     to P's diagonal for them (``cost_floor``), which acts, like T0, only on the
     directions no objective constrains.
+(f) called directly with its LDLᵀ KKT solver (:mod:`wbc.solvers.cvxopt_ldl`): the
+    default one, the only one qpsolvers reaches, rejects the whole-body QPs as
+    rank-deficient.
 
 Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
 table above, and its entries in the test tables (``tests/solvers``).
@@ -46,6 +49,8 @@ from typing import Any
 
 import numpy as np
 import qpsolvers
+
+from wbc.solvers.cvxopt_ldl import solve_with_cvxopt
 
 Reader = Callable[[qpsolvers.Solution], Any]
 
@@ -80,6 +85,9 @@ class BackendProfile:
         status: reads its status from a qpsolvers Solution (None: unknown).
         iterations: reads its iteration count (None: not reported through qpsolvers).
         cost_floor: diagonal added to P, relative to max diag(P) (note e).
+        adapter: calls the backend directly instead of through
+            ``qpsolvers.solve_problem`` (same arguments but the solver keyword, returns
+            a ``qpsolvers.Solution``); None for qpsolvers.
     """
 
     tolerance_options: Callable[[float], dict[str, Any]]
@@ -88,6 +96,7 @@ class BackendProfile:
     status: Reader = _unknown
     iterations: Reader = _unknown
     cost_floor: float = 0.0
+    adapter: Callable[..., qpsolvers.Solution] | None = None
 
     def read_status(self, result: qpsolvers.Solution) -> str | None:
         status = self.status(result)
@@ -105,7 +114,7 @@ BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
     "cvxopt": BackendProfile(
         lambda eps: {"abstol": eps, "reltol": eps, "feastol": eps, "refinement": 2},
         iteration_limit="maxiters", warm_start=True, status=_from_extras("status"),
-        iterations=_from_extras("iterations"), cost_floor=1e-12),
+        iterations=_from_extras("iterations"), cost_floor=1e-12, adapter=solve_with_cvxopt),
     "daqp": BackendProfile(
         lambda eps: {"primal_tol": eps, "dual_tol": min(eps, 1e-12), "eta_prox": 1e-2 * eps},
         iteration_limit="iter_limit", warm_start=True),

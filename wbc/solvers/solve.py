@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import qpsolvers
@@ -26,6 +28,15 @@ def _with_definite_cost(problem: qpsolvers.Problem, floor: float) -> qpsolvers.P
     P.flat[:: P.shape[0] + 1] += floor * (largest if largest > 0.0 else 1.0)
     return qpsolvers.Problem(P, problem.q, problem.G, problem.h, problem.A, problem.b,
                              problem.lb, problem.ub)
+
+
+def call_backend(problem: qpsolvers.Problem, backend: str, initvals: np.ndarray | None,
+                 options: Mapping[str, Any]) -> qpsolvers.Solution:
+    """The backend's answer to ``problem``: its adapter if it has one, else qpsolvers."""
+    adapter = BACKENDS[backend].adapter
+    if adapter is not None:
+        return adapter(problem, initvals=initvals, **options)
+    return qpsolvers.solve_problem(problem, backend, initvals=initvals, **options)
 
 
 def check_problem(problem: qpsolvers.Problem) -> int:
@@ -120,8 +131,7 @@ def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             warnings.simplefilter("ignore", SparseConversionWarning)  # dense by design
-            result = qpsolvers.solve_problem(backend_problem, backend, initvals=guess,
-                                             **settings.backend_options)
+            result = call_backend(backend_problem, backend, guess, settings.backend_options)
     except ParamError as exc:
         raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
                       f"{exc}") from exc
