@@ -27,7 +27,8 @@ from wbc.tasks.walking_pattern import yaw_of
 
 KNEE_BEND = 0.15
 WALKING_POSTURE = {
-    "l_hip_pitch": KNEE_BEND, "r_hip_pitch": KNEE_BEND, "l_knee": -2 * KNEE_BEND, "r_knee": -2 * KNEE_BEND,
+    "l_hip_pitch": KNEE_BEND, "r_hip_pitch": KNEE_BEND,
+    "l_knee": -2 * KNEE_BEND, "r_knee": -2 * KNEE_BEND,
     "l_ankle_pitch": -KNEE_BEND, "r_ankle_pitch": -KNEE_BEND,
     "l_shoulder_roll": 0.4, "r_shoulder_roll": 0.4, "l_elbow": 0.5, "r_elbow": 0.5,
 }
@@ -81,8 +82,9 @@ class WalkFigures:
 def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), turn: float = 0.0,
              parameters: StepParameters | None = None, posture_weight: float = 1e-2,
              upper_body_tasks: bool = False, torque_rate_limit=None,
-             settle: float = 1.0, knee_limit: float | None = KNEE_LIMIT) -> WalkFigures:
-    """Walk from the standing posture by ``displacement`` (forward, leftward) [m] and ``turn`` [rad].
+             settle: float = 1.0, knee_limit: float | None = KNEE_LIMIT,
+             tolerance: float | None = None) -> WalkFigures:
+    """Walk from standing by ``displacement`` (forward, leftward) [m] and ``turn`` [rad].
 
     Measures, every step after the world's: the root height (pelvis drop from standing),
     the horizontal slide of each sole while it stands, each swing's apex, the ZMP of the
@@ -99,13 +101,14 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
     tasks = [JointTask("posture", kp=10.0, weight=posture_weight), *walking.tasks]
     if upper_body_tasks:
         tasks.append(JointTask("spine", SPINE, kp=10.0, weight=1e-1))
-        tasks.append(FrameTask("pelvis", "root_link", components=("z", "rx", "ry"), kp=10.0, weight=1.0))
+        tasks.append(FrameTask("pelvis", "root_link", components=("z", "rx", "ry"), kp=10.0,
+                               weight=1.0))
     contacts = [PointContact(name, name, mu=MU) for name in FOOT_POINTS]
     position_limits = None
     if knee_limit is not None:
         position_limits = {knee: (float(model.q_min[model.q_slice(knee)][0]), knee_limit)
                            for knee in ("l_knee", "r_knee")}
-    lqp = LQPController(model, tasks, contacts, settings=settings(backend), dt=dt,
+    lqp = LQPController(model, tasks, contacts, settings=settings(backend, tolerance), dt=dt,
                         torque_rate_limit=torque_rate_limit, position_limits=position_limits)
     controller = BehaviourController(lqp, [walking])
 
@@ -115,7 +118,8 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
     world.add_controller(WeightController())
     world.add_controller(TorqueController(controller))
     floor = Plane("floor", "universe")
-    world_contacts = [world.add_contact(Point(name, name), floor, mu=MU, name=name) for name in FOOT_POINTS]
+    world_contacts = [world.add_contact(Point(name, name), floor, mu=MU, name=name)
+                      for name in FOOT_POINTS]
 
     poses = walking.sole_poses()
     start = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
@@ -140,7 +144,8 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
             position = model.frame_position(sole)
             if walking.on_ground[foot]:
                 origin = stance_origin.setdefault(foot, position[:2].copy())
-                figures.stance_slide = max(figures.stance_slide, float(np.linalg.norm(position[:2] - origin)))
+                slide = float(np.linalg.norm(position[:2] - origin))
+                figures.stance_slide = max(figures.stance_slide, slide)
                 if apex[foot] > 0.0:
                     figures.apexes.append(apex[foot])
                     apex[foot] = 0.0
@@ -159,8 +164,10 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
             inside.append(False)
         solution = lqp.solution
         if solution.success:
-            raw = lqp.layout.split(solution.qp.x)[2] if lqp.formalism.name == "full" else solution.torque
-            figures.torque_ratio = max(figures.torque_ratio, float(np.max(np.abs(raw) / model.tau_max)))
+            full = lqp.formalism.name == "full"
+            raw = lqp.layout.split(solution.qp.x)[2] if full else solution.torque
+            ratio = float(np.max(np.abs(raw) / model.tau_max))
+            figures.torque_ratio = max(figures.torque_ratio, ratio)
         if previous_torque is not None:
             jump = float(np.max(np.abs(solution.torque - previous_torque)))
             if walking.events and abs(walking.events[-1].time - solution.t) < 1e-9:
@@ -170,7 +177,8 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
         previous_torque = solution.torque.copy()
         tilt = model.frame_placement(UPPER_BODY).rotation @ chest0.T @ np.array([0.0, 0.0, 1.0])
         heading = mean_heading(walking.sole_poses().values())
-        pitches.append(math.atan2(tilt[0] * math.cos(heading) + tilt[1] * math.sin(heading), tilt[2]))
+        forward_tilt = tilt[0] * math.cos(heading) + tilt[1] * math.sin(heading)
+        pitches.append(math.atan2(forward_tilt, tilt[2]))
         if q0[2] - world.q[2] > 0.2:  # fallen: stop measuring
             break
     figures.runtime = time.perf_counter() - clock
