@@ -17,19 +17,13 @@ from wbc.lqp import LQPController, planned_support_polygon, planned_zmp
 from wbc.model.icub import FOOT_CONTACTS
 from wbc.tasks import JointTask
 
-CVXOPT = pytest.mark.xfail(
-    strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)"
-)
-
 
 def _standing_controller(model, backend):
     posture = JointTask("posture", kp=10.0)
     return LQPController(model, [posture], foot_contacts(), settings=settings(backend))
 
 
-@pytest.mark.parametrize(
-    "backend", [pytest.param(b, marks=[CVXOPT] if b == "cvxopt" else [], id=b) for b in BACKENDS]
-)
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_a_still_robot_plans_its_zmp_below_its_centre_of_mass(fresh_icub, backend):
     controller = _standing_controller(fresh_icub, backend)
     q = standing_configuration(fresh_icub)

@@ -9,9 +9,9 @@ inside the support polygon of the loaded contacts; the robot does not fall.
 
 With the posture at ω² = 1e-8 the QP's Hessian spans 1 down to the regularisation
 ω0² = 1e-14: the active-set and direct backends solve it, the iterative ones (piqp,
-osqp) stop at their iteration limit within the first steps, cvxopt's KKT solver rejects
-the iCub QPs as in the standing tests, and proxqp reaches its tolerance only slowly
-(≈ 140 s for the 5 s run: marked slow; daqp, quadprog and clarabel check the same).
+osqp) stop at their iteration limit within the first steps, and proxqp reaches its
+tolerance only slowly (≈ 140 s for the 5 s run), cvxopt takes 18-30 s: both are
+marked slow; daqp, quadprog and clarabel check the same in seconds.
 """
 
 from __future__ import annotations
@@ -37,13 +37,10 @@ AMPLITUDE, PERIOD = 0.02, 1.0  # [m], [s]
 ILL_CONDITIONED = pytest.mark.xfail(
     strict=True, reason="iteration limit: posture ω² = 1e-8 against ω0² = 1e-14 (solver layer)"
 )
-CVXOPT = pytest.mark.xfail(
-    strict=True, reason="cvxopt chol2 KKT solver rejects the iCub QPs (solver layer)"
-)
 BACKEND_MARKS = {
     "piqp": [ILL_CONDITIONED],
     "osqp": [ILL_CONDITIONED],
-    "cvxopt": [CVXOPT],
+    "cvxopt": [pytest.mark.slow],
     "proxqp": [pytest.mark.slow],
 }
 
