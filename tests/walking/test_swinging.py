@@ -7,6 +7,11 @@ eight soft-finger contacts (μ = 1.5) in the world, gravity; 5 s. After the firs
 the ZMP of the simulator's contact forces is within 5 mm RMS of the reference and
 inside the support polygon of the loaded contacts; the robot does not fall.
 
+Measured on daqp at dt = 0.01: 1.83 mm RMS. The LIPM's ZMP c − (h/g) c̈ of the
+simulated CoM is within 0.65 mm of the reference; the rest is the upper body's rate of
+angular momentum about the CoM, L̇/(m g), which the LIPM leaves out (the multi-body ZMP
+with it matches the measured one to 0.05 µm).
+
 With the posture at ω² = 1e-8 the QP's Hessian spans 1 down to the regularisation
 ω0² = 1e-14: the active-set and direct backends solve it, the iterative ones (piqp,
 osqp) stop at their iteration limit within the first steps, and proxqp reaches its
