@@ -1,14 +1,19 @@
 """Consistency of the LQP solutions: equation of motion, formalisms, backends (acceptance 2).
 
 The oracle (:func:`exact_solution`) solves the weighted problem at the limit ω0 → 0 by SVD;
-it shows that the full and action formalisms state the same problem. The backends are
-compared with it. With ω0 = 1e-7 the force distribution among the eight redundant foot
-points (and so τ) is fixed only by a cost term 1e-14 times smaller than the task's:
-the backends' precision on τ differs widely, as the table below records (measured on
-this state); q̈ is determined by the tasks and agrees everywhere.
+it shows that the full and action formalisms state the same problem. With ω0 = 1e-7 the
+force distribution among the eight redundant foot points (and so τ) is decided by T0
+alone: the solver layer states each QP where its cost is diagonal and refines those
+directions in a second stage (:mod:`wbc.solvers.two_stage`), so that every backend, in
+both formalisms, finds the same q̈ and τ. Criteria at solver tolerance 1e-10 (1e-9 for
+osqp): M q̈ + n − g − J_cᵀ w_c − Sᵀτ = 0 to 1e-8; the formalisms agree on τ to 1 % and
+on q̈ to 1e-4 (relative); every backend agrees with the others on q̈ to 1e-4 and on τ
+to 1 %. Measured on these states, every backend reaches far better (``ACCURACY``).
 """
 
 from __future__ import annotations
+
+import itertools
 
 import numpy as np
 import pytest
@@ -23,37 +28,16 @@ from tests.lqp.conftest import (
     standing_configuration,
     strictly_feasible,
 )
-from wbc.lqp import LQPController
+from wbc.lqp import LQPController, PointContact
 from wbc.tasks import JointTask
 
-
-#: cvxopt's default KKT solver (chol2, the only one qpsolvers reaches) finds the standing
-#: iCub rank-deficient in the full formalism: "Rank(A) < p or Rank([P; A; G]) < n".
-CVXOPT_FULL = pytest.mark.xfail(
-    strict=True, reason="cvxopt chol2 KKT solver rejects the full-formalism iCub QP (solver layer)")
-
-#: Relative error to the oracle reached by each backend, (q̈, τ), full formalism.
-FULL_ACCURACY = {
-    "clarabel": (1e-9, 0.5),
-    "cvxopt": (1e-4, 1e-2),
-    "daqp": (1e-10, 1e-8),
-    "osqp": (1e-10, 2e-3),
-    "piqp": (1e-9, 0.5),
-    "proxqp": (1e-8, 2e-3),
-    "quadprog": (1e-9, 1e-8),
-}
-#: Same for the action formalism, whose Hessian has condition ≈ 1e21 (σ_max(S M⁻¹ J_χᵀ)² / ω0²);
-#: None: the backend fails on it (the controller falls back). cvxopt and quadprog add
-#: 1e-12·max diag(P) ≈ 4e-5 ≫ ω0² to P, which moves q̈ by ≈ 1e-2.
-ACTION_ACCURACY = {
-    "clarabel": (1e-8, 0.5),
-    "cvxopt": (3e-2, 0.2),
-    "daqp": None,
-    "osqp": (3e-7, 0.5),
-    "piqp": (1e-8, 0.2),
-    "proxqp": (1e-8, 0.2),
-    "quadprog": (3e-2, 0.2),
-}
+FORMALISMS = ("full", "action")
+#: Relative error to the oracle, (q̈, τ), both formalisms, of every backend.
+#: Measured: q̈ ≤ 9e-11 and τ ≤ 6e-11 (the oracle itself: 1e-10 between formalisms).
+ACCURACY = {backend: (1e-9, 1e-9) for backend in BACKENDS}
+#: The criteria of the module docstring (relative).
+FORMALISM_AGREEMENT = {"acceleration": 1e-4, "torque": 1e-2}
+BACKEND_AGREEMENT = {"acceleration": 1e-4, "torque": 1e-2}
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +56,36 @@ def state(icub):
 def _controller(model, goal, formalism, backend):
     return LQPController(model, [JointTask("posture", kp=10.0, target=goal)], foot_contacts(),
                          formalism=formalism, settings=settings(backend))
+
+
+def _pinned_controller(model, goal, formalism, backend):
+    """Stiff posture, μ = 0.1 and four-facet cones: cone facets bind along the force split."""
+    contacts = [PointContact(name, name, mu=0.1, npan=4) for name in FOOT_POINTS]
+    return LQPController(model, [JointTask("posture", kp=400.0, target=goal)], contacts,
+                         formalism=formalism, settings=settings(backend), torque_limits=15.0)
+
+
+@pytest.fixture(scope="module")
+def solutions(icub, state):
+    """Lazily solved steps: solutions[(case, backend, formalism)] -> ControlSolution."""
+    q, v, goal = state
+    pinned_goal = standing_configuration(icub, {
+        "torso_pitch": 0.6, "torso_roll": 0.3, "l_elbow": 1.2, "r_shoulder_pitch": -1.0,
+        "l_hip_roll": 0.3})[7:]
+    cache = {}
+
+    def solve(case, backend, formalism):
+        key = (case, backend, formalism)
+        if key not in cache:
+            if case == "posture":
+                controller = _controller(icub, goal, formalism, backend)
+            else:
+                controller = _pinned_controller(icub, pinned_goal, formalism, backend)
+            controller.update(q, v, 0.0)
+            cache[key] = controller.solution
+        return cache[key]
+
+    return solve
 
 
 def _exact(model, state, formalism):
@@ -103,55 +117,51 @@ def test_the_two_formalisms_state_the_same_problem(icub, state):
     assert _relative(action_torque, full_torque) < 1e-8
 
 
-def _params(table):
-    out = []
-    for backend in BACKENDS:
-        marks = [CVXOPT_FULL] if backend == "cvxopt" and table is FULL_ACCURACY else []
-        out.append(pytest.param(backend, marks=marks, id=backend))
-    return out
-
-
-@pytest.mark.parametrize("backend", _params(FULL_ACCURACY))
-def test_full_formalism_solution_satisfies_the_dynamics_and_matches_the_oracle(icub, state, backend):
-    q, v, goal = state
-    controller = _controller(icub, goal, "full", backend)
-    controller.update(q, v, 0.0)
-    solution = controller.solution
+@pytest.mark.parametrize("formalism", FORMALISMS)
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_solution_satisfies_the_dynamics_and_matches_the_oracle(icub, state, solutions,
+                                                                     backend, formalism):
+    solution = solutions("posture", backend, formalism)
     assert solution.success, solution.status
-    assert _equation_of_motion_residual(icub, v, solution) < 1e-8
-    acceleration, _, torque = _exact(icub, state, "full")
-    ddq_tolerance, tau_tolerance = FULL_ACCURACY[backend]
-    assert _relative(solution.acceleration, acceleration) < min(ddq_tolerance, 1e-4)
-    assert _relative(solution.torque, torque) < tau_tolerance
+    icub.update(state[0], state[1])
+    assert _equation_of_motion_residual(icub, state[1], solution) < 1e-8
+    acceleration, _, torque = _exact(icub, state, formalism)
+    acceleration_accuracy, torque_accuracy = ACCURACY[backend]
+    assert _relative(solution.acceleration, acceleration) < acceleration_accuracy
+    assert _relative(solution.torque, torque) < torque_accuracy
 
 
-@pytest.mark.parametrize("backend", _params(ACTION_ACCURACY))
-def test_action_formalism_solution_satisfies_the_dynamics(icub, state, backend):
-    q, v, goal = state
-    controller = _controller(icub, goal, "action", backend)
-    with pytest.warns(RuntimeWarning) if ACTION_ACCURACY[backend] is None else _no_warning():
-        tau = controller.update(q, v, 0.0)
-    solution = controller.solution
-    if ACTION_ACCURACY[backend] is None:
-        assert not solution.success and solution.fallback == "gravity compensation"
-        assert np.all(np.isfinite(tau))
-        return
-    assert solution.success, solution.status
-    assert _equation_of_motion_residual(icub, v, solution) < 1e-8  # q̈ eliminated exactly
-    acceleration, _, torque = _exact(icub, state, "action")
-    ddq_tolerance, tau_tolerance = ACTION_ACCURACY[backend]
-    assert _relative(solution.acceleration, acceleration) < ddq_tolerance
-    assert _relative(solution.torque, torque) < tau_tolerance
+@pytest.mark.parametrize("case", ["posture", "pinned force split"])
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_two_formalisms_give_the_same_torques(icub, state, solutions, backend, case):
+    full, action = (solutions(case, backend, formalism) for formalism in FORMALISMS)
+    assert full.success and action.success, (full.status, action.status)
+    icub.update(state[0], state[1])
+    for solution in (full, action):
+        assert _equation_of_motion_residual(icub, state[1], solution) < 1e-8
+    assert _relative(action.acceleration, full.acceleration) < FORMALISM_AGREEMENT["acceleration"]
+    assert _relative(action.torque, full.torque) < FORMALISM_AGREEMENT["torque"]
 
 
-class _no_warning:
-    def __enter__(self):
-        import warnings
+@pytest.mark.parametrize("case", ["posture", "pinned force split"])
+@pytest.mark.parametrize("formalism", FORMALISMS)
+def test_every_backend_agrees_with_the_others(solutions, formalism, case):
+    by_backend = {backend: solutions(case, backend, formalism) for backend in BACKENDS}
+    assert all(s.success for s in by_backend.values()), {b: s.status for b, s in by_backend.items()}
+    for a, b in itertools.combinations(BACKENDS, 2):
+        first, second = by_backend[a], by_backend[b]
+        acceleration = _relative(first.acceleration, second.acceleration)
+        assert acceleration < BACKEND_AGREEMENT["acceleration"], (a, b)
+        assert _relative(first.torque, second.torque) < BACKEND_AGREEMENT["torque"], (a, b)
 
-        self._catcher = warnings.catch_warnings()
-        self._catcher.__enter__()
-        warnings.simplefilter("error", RuntimeWarning)
 
-    def __exit__(self, *exc):
-        self._catcher.__exit__(*exc)
-        return False
+def test_the_pinned_case_binds_cone_facets_along_the_force_split(solutions):
+    """The second case is what it claims: facets of the friction cones active at the optimum."""
+    from wbc.lqp import friction_cone_facets
+
+    solution = solutions("pinned force split", "daqp", "full")
+    facets = friction_cone_facets(0.1, np.array([0.0, 0.0, 1.0]), 4)
+    forces = np.array([solution.wrenches[name] for name in FOOT_POINTS])
+    slack = -(forces @ facets.T)  # ≥ 0 inside each cone [N]
+    assert slack.min() > -1e-8
+    assert int(np.sum(slack < 1e-8)) >= 2

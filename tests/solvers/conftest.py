@@ -71,23 +71,24 @@ def two_level_problem(rng: np.random.Generator) -> tuple[Constraints, Objective,
 
 
 def contact_shaped_problem(rng: np.random.Generator, n_points: int = 4,
-                           regularization: float = 1e-7) -> tuple:
-    """A whole-body-shaped QP in miniature, over X = [q̈ (6), point forces (3 × n_points), τ (3)].
+                           free: int = 3) -> tuple:
+    """A whole-body-shaped QP in miniature, over X = [q̈ (nv), point forces (3 n_points), τ (na)].
 
-    Equation of motion M q̈ − Jᵀ f − Sᵀ τ = −n and contact J q̈ = 0 as equalities, with J
-    the (3 n_points × 6) Jacobian of points on one rigid foot (rank ≤ 6: most contact rows
-    and the force split are redundant); a task on the three actuated accelerations;
-    unilateral normal forces; |τ| ≤ 50; T0 with weight ``regularization``.
+    nv = 6 + ``free``, na = 3 + ``free``. Equation of motion M q̈ − Jᵀ f − Sᵀ τ = −n and
+    contact J q̈ = 0 as equalities, with J the (3 n_points × nv) Jacobian of points on
+    one rigid foot (rank 6: most contact rows and the force split are redundant); a
+    task on the actuated accelerations, which the contacts leave ``free`` degrees of
+    freedom; unilateral normal forces; |τ| ≤ 50.
 
     Returns:
         (objectives, constraints): the task :class:`Objective` list and the
         :class:`Constraints` block (dependent contact rows included).
     """
-    nv, na = 6, 3
+    nv, na = 6 + free, 3 + free
     X = rng.normal(size=(nv, nv))
     mass = X @ X.T + nv * np.eye(nv)
-    base, lever = rng.normal(size=(3, nv)), rng.normal(size=(3, nv))
-    jacobian = np.vstack([base + 0.1 * k * lever for k in range(n_points)])
+    motions = rng.normal(size=(6, nv))  # the six velocities of the foot's rigid body
+    jacobian = np.vstack([rng.normal(size=(3, 6)) @ motions for _ in range(n_points)])
     selection = np.hstack([np.zeros((na, nv - na)), np.eye(na)])
     nf = 3 * n_points
     n = nv + nf + na

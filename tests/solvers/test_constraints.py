@@ -78,3 +78,19 @@ def test_infinite_values_are_allowed_only_on_the_free_side_of_a_bound():
         Constraints(n, lb=[np.nan, 0.0])
     with pytest.raises(NonFiniteError, match="h has 1 non-finite"):
         Constraints(n, G=np.eye(n), h=[np.inf, 0.0])
+
+
+def test_variables_with_equal_bounds_become_equalities():
+    block = Constraints(3, A=np.array([[1.0, 1.0, 1.0]]), b=np.array([2.0]),
+                        lb=np.array([0.0, 0.5, -1.0]), ub=np.array([1.0, 0.5, np.inf]),
+                        name="open contact")
+    fixed = block.with_fixed_variables_as_equalities()
+    np.testing.assert_array_equal(fixed.A, [[1.0, 1.0, 1.0], [0.0, 1.0, 0.0]])
+    np.testing.assert_array_equal(fixed.b, [2.0, 0.5])
+    np.testing.assert_array_equal(fixed.lb, [0.0, -np.inf, -1.0])
+    np.testing.assert_array_equal(fixed.ub, [1.0, np.inf, np.inf])
+    assert fixed.name == "open contact"
+    x = np.array([0.7, 0.5, 0.8])
+    assert fixed.violation(x) == block.violation(x) == pytest.approx(0.0, abs=1e-15)
+    free = Constraints(2, lb=np.zeros(2), ub=np.ones(2))
+    assert free.with_fixed_variables_as_equalities() is free

@@ -95,13 +95,13 @@ def test_warm_start_gives_the_same_solution(backend, rng, monkeypatch):
     settings = SolverSettings(backend)
     cold = strategy.solve(levels, constraints, settings)
     guesses = []
-    real_solve = weighted_module.solve_checked_qp
+    real_solve = weighted_module.solve_least_squares
 
-    def spy(problem, settings, initvals=None):
+    def spy(qp, settings, initvals=None):
         guesses.append(initvals)
-        return real_solve(problem, settings, initvals)
+        return real_solve(qp, settings, initvals)
 
-    monkeypatch.setattr(weighted_module, "solve_checked_qp", spy)
+    monkeypatch.setattr(weighted_module, "solve_least_squares", spy)
     warm = strategy.solve(levels, constraints, settings)
     assert cold.success and warm.success
     np.testing.assert_allclose(warm.x, cold.x, rtol=0, atol=10 * ACCURACY[backend].x)
@@ -119,3 +119,14 @@ def test_solution_reports_the_single_qp(rng):
     assert solution.levels[0].solve_time == solution.solve_time
     assert solution.level_costs == pytest.approx((level0.cost(solution.x), level1.cost(solution.x)))
     assert solution.failed_level is None
+
+
+def test_a_variable_with_equal_bounds_is_exact(backend, rng):
+    """Bounds 0.3 ≤ x2 ≤ 0.3 (an open contact's zero force, shifted): x2 = 0.3 to rounding."""
+    n = 4
+    lb, ub = np.full(n, -5.0), np.full(n, 5.0)
+    lb[2] = ub[2] = 0.3
+    solution = WeightedStrategy().solve([[Objective(rng.normal(size=(3, n)), rng.normal(size=3))]],
+                                        Constraints(n, lb=lb, ub=ub), SolverSettings(backend))
+    assert solution.success, solution.status
+    assert abs(solution.x[2] - 0.3) < 1e-14

@@ -1,6 +1,10 @@
 """Solver-agnostic QP layer: objectives and constraints, backends through qpsolvers,
 weighted (Algorithm 6) and hierarchical (Algorithm 5) strategies over a stack of levels.
 
+The strategies state each QP where its cost is diagonal and solve it in two stages
+(:mod:`wbc.solvers.least_squares`, :mod:`wbc.solvers.two_stage`), so that every
+backend resolves the directions only the regularisation decides.
+
 This package knows nothing of robots: a level is a list of :class:`Objective`
 (ω² ‖A x − b‖²) and the constraints are one :class:`Constraints` block.
 """
@@ -23,10 +27,12 @@ from wbc.solvers.equalities import (
     independent_equalities,
 )
 from wbc.solvers.hierarchical import HierarchicalStrategy
+from wbc.solvers.least_squares import LeastSquaresQP, state_least_squares
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
 from wbc.solvers.solve import solve_qp
+from wbc.solvers.two_stage import solve_least_squares
 from wbc.solvers.weighted import WeightedStrategy
 
 __all__ = [
@@ -37,6 +43,7 @@ __all__ = [
     "DEFAULT_REGULARIZATION",
     "HierarchicalStrategy",
     "IndependentEqualities",
+    "LeastSquaresQP",
     "LevelStatistics",
     "Objective",
     "QPError",
@@ -51,5 +58,7 @@ __all__ = [
     "available_backends",
     "build_qp",
     "independent_equalities",
+    "solve_least_squares",
     "solve_qp",
+    "state_least_squares",
 ]

@@ -13,7 +13,7 @@ osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
 piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
           eps_duality_gap_abs = eps_duality_gap_rel = ε
 clarabel  tol_gap_abs = tol_gap_rel = tol_feas = ε                     max_iter
-cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, e, f)      maxiters
+cvxopt    abstol = reltol = feastol = ε, refinement = 2 (b, f)         maxiters
 daqp      primal_tol = ε, dual_tol = min(ε, 1e-12) (c),                iter_limit
           eta_prox = ε / 100 (d)
 quadprog  none: dual active set, exact up to rounding (e)              (none)
@@ -27,11 +27,11 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
 (c) daqp's default; tighter values make it cycle when P is near singular.
 (d) stop of its proximal outer loop (used when P is near singular): the default
     leaves errors ≈ 1 in the directions weighted by ω² ≈ 1e-6.
-(e) they factorise P unregularised (quadprog's Cholesky needs P ≻ 0, cvxopt's KKT
-    matrix turns singular) when P is only ω0² = 1e-14 away from a rank-deficient task,
-    as on every cascade level: :func:`~wbc.solvers.solve_qp` adds 1e-12 · max diag(P)
-    to P's diagonal for them (``cost_floor``), which acts, like T0, only on the
-    directions no objective constrains.
+(e) its Cholesky factorisation needs P ≻ 0: a singular P given to ``solve_qp`` fails
+    and is reported. The strategies never form P = EᵀE + ω0² I, whose rounding
+    dwarfs ω0² on whole-body problems: they state their QPs with a diagonal cost
+    (:mod:`wbc.solvers.least_squares`), which every backend factorises exactly, and
+    nothing is added to the cost.
 (f) called directly with its LDLᵀ KKT solver (:mod:`wbc.solvers.cvxopt_ldl`): the
     default one, the only one qpsolvers reaches, rejects the whole-body QPs as
     rank-deficient.
@@ -84,7 +84,6 @@ class BackendProfile:
         warm_start: it uses a primal initial guess (``initvals``).
         status: reads its status from a qpsolvers Solution (None: unknown).
         iterations: reads its iteration count (None: not reported through qpsolvers).
-        cost_floor: diagonal added to P, relative to max diag(P) (note e).
         adapter: calls the backend directly instead of through
             ``qpsolvers.solve_problem`` (same arguments but the solver keyword, returns
             a ``qpsolvers.Solution``); None for qpsolvers.
@@ -95,7 +94,6 @@ class BackendProfile:
     warm_start: bool
     status: Reader = _unknown
     iterations: Reader = _unknown
-    cost_floor: float = 0.0
     adapter: Callable[..., qpsolvers.Solution] | None = None
 
     def read_status(self, result: qpsolvers.Solution) -> str | None:
@@ -114,7 +112,7 @@ BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
     "cvxopt": BackendProfile(
         lambda eps: {"abstol": eps, "reltol": eps, "feastol": eps, "refinement": 2},
         iteration_limit="maxiters", warm_start=True, status=_from_extras("status"),
-        iterations=_from_extras("iterations"), cost_floor=1e-12, adapter=solve_with_cvxopt),
+        iterations=_from_extras("iterations"), adapter=solve_with_cvxopt),
     "daqp": BackendProfile(
         lambda eps: {"primal_tol": eps, "dual_tol": min(eps, 1e-12), "eta_prox": 1e-2 * eps},
         iteration_limit="iter_limit", warm_start=True),
@@ -135,7 +133,7 @@ BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
         iterations=_from_info("iter")),
     "quadprog": BackendProfile(
         lambda eps: {}, iteration_limit=None, warm_start=False,
-        iterations=_from_extras("iterations"), cost_floor=1e-12),
+        iterations=_from_extras("iterations")),
 })
 """Supported backends by qpsolvers keyword."""
 

@@ -40,12 +40,8 @@ def check_regularization(regularization: float) -> float:
     return value
 
 
-def cost_matrices(objectives: Sequence[Objective], n: int,
-                  regularization: float) -> tuple[np.ndarray, np.ndarray]:
-    """P [(n, n)] and q [(n,)] of ½ (Σ ω² ‖A x − b‖² + ω0² ‖x‖²) (module docstring).
-
-    The weighted rows are stacked once, so P = Eᵀ E is one symmetric product.
-    """
+def weighted_rows(objectives: Sequence[Objective], n: int) -> tuple[np.ndarray, np.ndarray]:
+    """E [(m, n)] and f [(m,)]: the rows ω A and targets ω b of the objectives (Eq. 2.48)."""
     for objective in objectives:
         if not isinstance(objective, Objective):
             raise QPError(f"expected an Objective, got {type(objective).__name__}")
@@ -53,14 +49,21 @@ def cost_matrices(objectives: Sequence[Objective], n: int,
             raise DimensionError(f"{objective.label}: A has {objective.n} columns, "
                                  f"the QP has n = {n} variables")
     weighted = [objective for objective in objectives if objective.weight > 0.0 and objective.m]
-    if weighted:
-        E = np.vstack([objective.weight * objective.A for objective in weighted])
-        f = np.concatenate([objective.weight * objective.b for objective in weighted])
-        P = E.T @ E
-        q = -(E.T @ f)
-    else:
-        P = np.zeros((n, n))
-        q = np.zeros(n)
+    if not weighted:
+        return np.zeros((0, n)), np.zeros(0)
+    return (np.vstack([objective.weight * objective.A for objective in weighted]),
+            np.concatenate([objective.weight * objective.b for objective in weighted]))
+
+
+def cost_matrices(objectives: Sequence[Objective], n: int,
+                  regularization: float) -> tuple[np.ndarray, np.ndarray]:
+    """P [(n, n)] and q [(n,)] of ½ (Σ ω² ‖A x − b‖² + ω0² ‖x‖²) (module docstring).
+
+    The weighted rows are stacked once, so P = Eᵀ E is one symmetric product.
+    """
+    E, f = weighted_rows(objectives, n)
+    P = E.T @ E
+    q = -(E.T @ f)
     P.flat[:: n + 1] += regularization**2
     return P, q
 

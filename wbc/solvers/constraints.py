@@ -88,6 +88,29 @@ class Constraints:
             worst = max(worst, float(np.max(x - self.ub, initial=0.0)))
         return worst
 
+    def with_fixed_variables_as_equalities(self) -> Constraints:
+        """The same set, with each variable whose bounds coincide (lb_j = ub_j) an equality.
+
+        x_j = lb_j joins A x = b as a unit row and its bounds are removed: a fixed
+        variable (e.g. the force of an open contact) is then exact on the equality
+        manifold, not a pair of inequalities held to a solver's tolerance.
+        """
+        if self.lb is None or self.ub is None:
+            return self
+        fixed = np.flatnonzero(self.lb == self.ub)
+        if fixed.size == 0:
+            return self
+        rows = np.zeros((fixed.size, self.n))
+        rows[np.arange(fixed.size), fixed] = 1.0
+        lb, ub = self.lb.copy(), self.ub.copy()
+        values = lb[fixed].copy()
+        lb[fixed], ub[fixed] = -np.inf, np.inf
+        return Constraints(
+            self.n,
+            A=rows if self.A is None else np.vstack((self.A, rows)),
+            b=values if self.b is None else np.concatenate((self.b, values)),
+            G=self.G, h=self.h, lb=lb, ub=ub, name=self.name)
+
     @classmethod
     def stack(cls, blocks: Sequence[Constraints], n: int | None = None,
               name: str = "") -> Constraints:

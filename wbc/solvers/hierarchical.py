@@ -9,13 +9,15 @@ objectives. Two implementation choices keep the cascade robust:
   consistent, and so is the problem (x_{i-1}* is feasible);
 * the stacked rows are reduced to an independent set (:class:`RowSpace`): redundant
   or dependent rows, e.g. a task repeated below or a posture task covering a CoM task,
-  would otherwise break backends that need full row rank (quadprog, cvxopt). The
+  would otherwise make the equality manifold's basis ill-defined. The
   constraints' own dependent rows are dropped only if their targets agree with the
   kept rows (:func:`independent_equalities`); otherwise the problem is infeasible and
   reported so before any QP is solved.
 
-When the kept rows reach rank n, x is determined and the remaining levels are not
-solved. When a level fails, the cascade stops and returns the solution of the level
+Each level's QP is stated where its cost is diagonal and solved in two stages
+(:mod:`wbc.solvers.least_squares`, :mod:`wbc.solvers.two_stage`), like the weighted
+strategy's. When the kept rows reach rank n, x is determined and the remaining levels
+are not solved. When a level fails, the cascade stops and returns the solution of the level
 above it (``failed_level`` names the failed one).
 """
 
@@ -23,13 +25,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.solvers.build import DEFAULT_REGULARIZATION, cost_matrices, make_problem
+from wbc.solvers.build import DEFAULT_REGULARIZATION, weighted_rows
 from wbc.solvers.constraints import Constraints
 from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace, independent_equalities
+from wbc.solvers.least_squares import state_least_squares
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
-from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
@@ -37,6 +39,7 @@ from wbc.solvers.strategy import (
     inconsistent_equalities,
     level_costs,
 )
+from wbc.solvers.two_stage import solve_least_squares
 
 
 def _level_rows(level: list[Objective], n: int) -> np.ndarray:
@@ -64,7 +67,8 @@ class HierarchicalStrategy(Strategy):
               settings: SolverSettings) -> Solution:
         """Solve the cascade; see the module docstring."""
         checked, n = check_levels(levels, constraints)
-        c = constraints if constraints is not None else Constraints(n)
+        c = (constraints if constraints is not None
+             else Constraints(n)).with_fixed_variables_as_equalities()
         space = RowSpace(n, self.rank_tolerance)
         equalities, rhs, dropped = np.zeros((0, n)), np.zeros(0), 0
         if c.A is not None:
@@ -91,9 +95,13 @@ class HierarchicalStrategy(Strategy):
                     primal_residual=0.0, solve_time=0.0, iterations=0,
                     equality_rows=equalities.shape[0], dropped_rows=0))
                 continue
-            P, q = cost_matrices(stages[i], n, self.regularization)
-            problem = make_problem(P, q, equalities, rhs, c.G, c.h, c.lb, c.ub)
-            result = solve_checked_qp(problem, settings, self._initial_guess(i, n, settings))
+            rows, targets = weighted_rows(stages[i], n)
+            block = Constraints(n, A=equalities if equalities.shape[0] else None,
+                                b=rhs if equalities.shape[0] else None,
+                                G=c.G, h=c.h, lb=c.lb, ub=c.ub, name=c.name)
+            qp = state_least_squares(rows, targets, self.regularization, block,
+                                     self.rank_tolerance)
+            result = solve_least_squares(qp, settings, self._initial_guess(i, n, settings))
             statistics.append(LevelStatistics(
                 level=i, success=result.success, status=result.status,
                 primal_residual=result.primal_residual, solve_time=result.solve_time,

@@ -21,15 +21,6 @@ from wbc.solvers.settings import RESIDUAL_MARGIN, SolverSettings
 from wbc.solvers.solution import Solution
 
 
-def _with_definite_cost(problem: qpsolvers.Problem, floor: float) -> qpsolvers.Problem:
-    """Copy of ``problem`` with floor · max diag(P) added to the diagonal of P."""
-    P = np.array(problem.P, dtype=float)
-    largest = float(np.max(np.diagonal(P), initial=0.0))
-    P.flat[:: P.shape[0] + 1] += floor * (largest if largest > 0.0 else 1.0)
-    return qpsolvers.Problem(P, problem.q, problem.G, problem.h, problem.A, problem.b,
-                             problem.lb, problem.ub)
-
-
 def call_backend(problem: qpsolvers.Problem, backend: str, initvals: np.ndarray | None,
                  options: Mapping[str, Any]) -> qpsolvers.Solution:
     """The backend's answer to ``problem``: its adapter if it has one, else qpsolvers."""
@@ -122,16 +113,13 @@ def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
     guess = initvals if settings.uses_warm_start else None
     backend = settings.backend
     profile = BACKENDS[backend]
-    backend_problem = problem
-    if profile.cost_floor > 0.0:
-        backend_problem = _with_definite_cost(problem, profile.cost_floor)
     caught: list[warnings.WarningMessage] = []
     start = time.perf_counter()
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             warnings.simplefilter("ignore", SparseConversionWarning)  # dense by design
-            result = call_backend(backend_problem, backend, guess, settings.backend_options)
+            result = call_backend(problem, backend, guess, settings.backend_options)
     except ParamError as exc:
         raise QPError(f"{backend} rejected the options {dict(settings.backend_options)}: "
                       f"{exc}") from exc

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 
-from wbc.solvers.build import DEFAULT_REGULARIZATION, cost_matrices, make_problem
+from wbc.solvers.build import DEFAULT_REGULARIZATION, weighted_rows
 from wbc.solvers.constraints import Constraints
 from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, independent_equalities
+from wbc.solvers.least_squares import state_least_squares
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
-from wbc.solvers.solve import solve_checked_qp
 from wbc.solvers.strategy import (
     Levels,
     Strategy,
@@ -17,48 +17,55 @@ from wbc.solvers.strategy import (
     inconsistent_equalities,
     level_costs,
 )
+from wbc.solvers.two_stage import solve_least_squares
 
 
 class WeightedStrategy(Strategy):
     """Algorithm 6: minimise ½ (Σ_i ω_i² T_i + ω0² T0) subject to every constraint.
 
     The level index is ignored: priorities come only from the weights ω_i (Eq. 2.48).
+    Variables whose bounds coincide join the equalities, the dependent equality rows
+    are dropped (after checking that their targets agree), then the QP is stated where
+    its cost is diagonal and solved in two stages (:mod:`wbc.solvers.least_squares`,
+    :mod:`wbc.solvers.two_stage`).
 
     Args:
         regularization: ω0 of T0 = ‖x‖² (cost ω0² ‖x‖²).
-        rank_tolerance: dependent equality rows are dropped below this sine.
-        remove_dependent_equalities: check A for dependent rows before solving (one
-            pivoted QR; some backends, e.g. quadprog and cvxopt, need full row rank).
+        rank_tolerance: dependent equality rows, and task directions, are dropped below
+            this sine (relative singular value).
     """
 
     def __init__(self, regularization: float = DEFAULT_REGULARIZATION,
-                 rank_tolerance: float = DEFAULT_RANK_TOLERANCE,
-                 remove_dependent_equalities: bool = True) -> None:
+                 rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
         super().__init__(regularization, rank_tolerance)
-        self.remove_dependent_equalities = bool(remove_dependent_equalities)
 
     def solve(self, levels: Levels, constraints: Constraints | None,
               settings: SolverSettings) -> Solution:
         """Solve the weighted QP; warm-started from the previous call's solution."""
         checked, n = check_levels(levels, constraints)
-        objectives = [objective for level in checked for objective in level]
-        P, q = cost_matrices(objectives, n, self.regularization)
+        rows, targets = weighted_rows([o for level in checked for o in level], n)
         c = constraints if constraints is not None else Constraints(n)
-        A, b, dropped = c.A, c.b, 0
-        if A is not None and self.remove_dependent_equalities:
-            reduced = independent_equalities(A, b, self.rank_tolerance)
-            failure = inconsistent_equalities(reduced, c, settings)
+        fixed = c.with_fixed_variables_as_equalities()
+        reduced_block, dropped = fixed, 0
+        if fixed.A is not None:
+            reduced = independent_equalities(fixed.A, fixed.b, self.rank_tolerance)
+            failure = inconsistent_equalities(reduced, fixed, settings)
             if failure is not None:
                 return failure
-            A, b, dropped = reduced.A, reduced.b, reduced.dropped
-        problem = make_problem(P, q, A, b, c.G, c.h, c.lb, c.ub)
-        result = solve_checked_qp(problem, settings, self._initial_guess(0, n, settings))
+            if reduced.dropped:
+                dropped = reduced.dropped
+                reduced_block = Constraints(n, A=reduced.A, b=reduced.b, G=fixed.G,
+                                            h=fixed.h, lb=fixed.lb, ub=fixed.ub,
+                                            name=fixed.name)
+        qp = state_least_squares(rows, targets, self.regularization, reduced_block,
+                                 self.rank_tolerance)
+        result = solve_least_squares(qp, settings, self._initial_guess(0, n, settings))
         if result.success and dropped:  # report the residual of the system as given
             result = dataclasses.replace(result, primal_residual=c.violation(result.x))
         statistics = LevelStatistics(
             level=0, success=result.success, status=result.status,
             primal_residual=result.primal_residual, solve_time=result.solve_time,
-            iterations=result.iterations, equality_rows=0 if A is None else A.shape[0],
+            iterations=result.iterations, equality_rows=reduced_block.n_eq,
             dropped_rows=dropped)
         if result.success:
             self._remember(0, result.x)

@@ -1,0 +1,154 @@
+"""Solving a :class:`~wbc.solvers.least_squares.LeastSquaresQP` in two stages, on any backend.
+
+Stage 1 solves the whole QP over u, with identity curvature on the task directions and
+max(ω0², ε) on the flat ones. Its task coordinates are accurate; its flat ones are not,
+whichever the backend, once inequalities bind along them: their multipliers are of order
+ω0² |x| ≈ 1e-12, below every backend's dual tolerance, so active-set and interior-point
+backends alike stop anywhere along them (measured on the iCub: τ differing by up to 75 %
+between backends that agree on q̈ to 1e-9). Raising their curvature to the tolerance ε
+(when ω0² < ε) keeps the factorisations of the active-set backends away from 1/ω0 ≈ 1e7
+(quadprog's residuals reached 4e-7 with it) and moves the task coordinates by at most
+ε ‖u_F‖, through the inequalities that bind along both: the accuracy ε asks for anyway.
+
+Stage 2 is the regularisation's own QP, the cost restricted to the flat directions with
+the task coordinates fixed, divided by ω0²: min ½ ‖u_F‖² subject to the rows that
+involve u_F — a least-norm projection of curvature 1, which every backend solves to its
+tolerance. Fixing u_T is exact: at the optimum, the flat part minimises the cost given
+the task part. Its rows are relaxed to contain stage 1's point and by ε · max(1, ‖h‖∞),
+the accuracy to which ε accepts a residual anyway, so that a feasible set pinched by the
+tasks (a contact point at the apex of its friction cone) keeps an interior.
+
+If stage 2 fails, stage 1's point is returned (it solves the QP to the backend's
+tolerance) and the status says so. With ω0 = 0 the QP is only semidefinite: stage 2
+picks the least-norm solution, the limit ω0 → 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from wbc.solvers.constraints import Constraints
+from wbc.solvers.least_squares import LeastSquaresQP
+from wbc.solvers.settings import SolverSettings
+from wbc.solvers.solution import Solution
+from wbc.solvers.solve import solve_checked_qp
+
+
+def _failure(settings: SolverSettings, status: str, first: Solution | None = None) -> Solution:
+    return Solution(x=None, success=False, status=status, primal_residual=np.inf,
+                    dual_residual=None, objective=None,
+                    solve_time=0.0 if first is None else first.solve_time,
+                    backend=settings.backend,
+                    iterations=None if first is None else first.iterations)
+
+
+def _magnitude(constraints: Constraints, x: np.ndarray) -> float:
+    """max(‖x‖∞, ‖b‖∞, ‖A x‖∞, ‖h‖∞, ‖G x‖∞): the scale of the primal residual."""
+    scale = float(np.abs(x).max(initial=0.0))
+    for matrix, vector in ((constraints.A, constraints.b), (constraints.G, constraints.h)):
+        if matrix is not None and matrix.shape[0]:
+            scale = max(scale, float(np.abs(matrix @ x).max()), float(np.abs(vector).max()))
+    return scale
+
+
+def _data_magnitude(constraints: Constraints) -> float:
+    """max(1, ‖b‖∞, ‖h‖∞, finite |lb|, |ub|): the size of the constraint data as given."""
+    magnitude = 1.0
+    for vector in (constraints.b, constraints.h, constraints.lb, constraints.ub):
+        if vector is not None and vector.size:
+            finite = vector[np.isfinite(vector)]
+            magnitude = max(magnitude, float(np.abs(finite).max(initial=0.0)))
+    return magnitude
+
+
+def stage_settings(qp: LeastSquaresQP, settings: SolverSettings) -> SolverSettings:
+    """``settings`` with ε scaled so that the backend's relative criteria mean ε as given.
+
+    Moving the origin to the unconstrained optimum x* changes the constraint data to
+    h − G x*, larger than h when x* is far from the feasible set: a backend's relative
+    criteria, applied to it, would then accept residuals larger than ε relative to the
+    problem as given. ε is divided by that growth (never enlarged).
+    """
+    reduced = max(1.0, float(np.abs(qp.h).max(initial=0.0)))
+    growth = reduced / _data_magnitude(qp.constraints)
+    if growth <= 1.0:
+        return settings
+    return dataclasses.replace(settings, tolerance=settings.tolerance / growth)
+
+
+def _sum(first: int | None, second: int | None) -> int | None:
+    return None if first is None or second is None else first + second
+
+
+def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
+                        initvals: np.ndarray | None = None) -> Solution:
+    """x* of ``qp`` (module docstring), checked against its constraints as given.
+
+    Args:
+        qp: the stated QP.
+        settings: backend, tolerance ε, warm start.
+        initvals: previous x [(n,)] for warm start (used if the backend takes one).
+
+    Returns:
+        A :class:`Solution` over x: success when stage 1 was accepted and x violates
+        the constraints by less than ``settings.primal_threshold``; ``dual_residual``
+        and ``duality_gap`` are stage 1's (its QP is the whole problem, over u);
+        ``objective`` is ½ xᵀPx + qᵀx of the QP as given; times and iterations are summed.
+    """
+    constraints = qp.constraints
+    if constraints.lb is not None and constraints.ub is not None:
+        crossed = np.flatnonzero(constraints.lb > constraints.ub)
+        if crossed.size:
+            return _failure(settings, f"infeasible: lb > ub for variables "
+                                      f"{crossed[:10].tolist()}")
+    threshold = settings.primal_threshold(_magnitude(constraints, qp.origin))
+    if qp.constant_violation > threshold:
+        return _failure(settings, f"infeasible: a constraint row is constant where the "
+                                  f"equalities hold, and violated there by "
+                                  f"{qp.constant_violation:.3g}")
+    if qp.size == 0:
+        x = qp.origin
+        first = Solution(x=x, success=True, status="determined by the equalities",
+                         primal_residual=0.0, dual_residual=None, objective=None,
+                         solve_time=0.0, backend=settings.backend, iterations=0)
+        u = np.zeros(0)
+    else:
+        guess = None
+        if initvals is not None and settings.uses_warm_start:
+            guess = qp.coordinates(initvals)
+        flat_curvature = max(qp.regularization**2, settings.tolerance)
+        first = solve_checked_qp(qp.first_stage(flat_curvature), stage_settings(qp, settings),
+                                 guess)
+        if not first.success:
+            return dataclasses.replace(first, x=None, primal_residual=np.inf, objective=None)
+        u = first.x.copy()
+    status, iterations, solve_time = first.status, first.iterations, first.solve_time
+    if qp.size:
+        relaxation = settings.tolerance
+        refinement = qp.second_stage(u, relaxation)
+        if refinement is not None:
+            second = solve_checked_qp(refinement, settings,
+                                      u[qp.flat] if settings.uses_warm_start else None)
+            solve_time += second.solve_time
+            iterations = _sum(iterations, second.iterations)
+            if second.success:
+                u[qp.flat] = second.x
+                status = f"{status}; flat directions refined"
+            else:
+                status = f"{status}; flat directions not refined ({second.status})"
+        elif qp.flat.any():
+            u[qp.flat] = 0.0  # no row involves them: the least-norm choice is exact
+    x = qp.point(u)
+    residual = constraints.violation(x)
+    threshold = settings.primal_threshold(_magnitude(constraints, x))
+    if residual > threshold:
+        return dataclasses.replace(
+            _failure(settings, f"{status}, but the constraint violation {residual:.3g} "
+                               f"exceeds {threshold:.3g}", first),
+            primal_residual=residual, solve_time=solve_time, iterations=iterations)
+    return Solution(x=x, success=True, status=status, primal_residual=residual,
+                    dual_residual=first.dual_residual, duality_gap=first.duality_gap,
+                    objective=qp.cost(x), solve_time=solve_time, backend=settings.backend,
+                    iterations=iterations)
