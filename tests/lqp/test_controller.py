@@ -7,9 +7,16 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.lqp.conftest import BACKENDS, foot_contacts, settings, standing_configuration
+from tests.lqp.conftest import (
+    BACKENDS,
+    foot_contacts,
+    settings,
+    standing_configuration,
+    standing_world,
+)
 from wbc import ConfigError, UnknownNameError
-from wbc.lqp import ActionFormalism, DecisionVector, EquationOfMotion, LQPController
+from wbc.lqp import ActionFormalism, Constraint, DecisionVector, EquationOfMotion, LQPController
+from wbc.solvers import SolverSettings
 from wbc.tasks import ContactForceTask, FrameTask, JointTask, TorqueTask
 
 
@@ -91,7 +98,7 @@ def test_an_infeasible_qp_falls_back_reports_and_never_returns_nan(heavy_arm, ba
     controller = LQPController(arm, [JointTask("arm", target=np.zeros(3))], torque_limits=1e-3,
                                acceleration_limit=1.0, settings=settings(backend))
     q, v = np.array([0.0, 0.3, 0.2]), np.zeros(3)
-    with pytest.warns(RuntimeWarning, match="gravity compensation") as record:
+    with pytest.warns(RuntimeWarning, match="static equilibrium") as record:
         first = controller.update(q, v, 0.0)
         second = controller.update(q, v, 0.01)
     assert len(record) == 1  # one warning per streak of failures
@@ -156,3 +163,73 @@ def test_commanded_force_feeds_the_force_servo(icub):
     controller = LQPController(icub, [JointTask("posture"), task], foot_contacts())
     controller.update(q, np.zeros(icub.nv), 0.0)
     np.testing.assert_allclose(task.measured, controller.solution.force("lf1")[[2]])
+
+
+class ForcedFailure(Constraint):
+    """While ``active``, τ of ``joint`` must be both ≤ −1 and ≥ 1: every QP is infeasible."""
+
+    def __init__(self, joint: str) -> None:
+        super().__init__("forced failure")
+        self.joint = joint
+        self.active = True
+
+    def bind(self, model, layout) -> None:
+        self.column = layout.torque.start + model.actuated_index(self.joint)
+
+    def inequality_count(self) -> int:
+        return 2 if self.active else 0
+
+    def write_inequalities(self, model, layout, matrix, vector) -> None:
+        matrix[0, self.column], vector[0] = 1.0, -1.0
+        matrix[1, self.column], vector[1] = -1.0, -1.0
+
+
+def test_the_first_step_fallback_is_the_static_equilibrium_through_the_contacts(icub):
+    """J_cᵀ w + Sᵀ τ = n at q̈ = 0, least norm: the base is held by the feet, not by τ alone."""
+    q = standing_configuration(icub)
+    v = np.random.default_rng(3).normal(scale=0.1, size=icub.nv)
+    controller = LQPController(icub, [JointTask("posture")], foot_contacts())
+    controller.open_contact("rf1")
+    icub.update(q, v)
+    torque = controller.static_torque()
+    closed = [name for name in controller.contacts if name != "rf1"]
+    jacobians = np.vstack([icub.frame_jacobian(name)[:3] for name in closed])
+    # the least-norm solution of the rows: τ and the forces together, residual zero
+    system = np.hstack((jacobians.T, icub.selection.T))
+    action = np.linalg.pinv(system) @ icub.nonlinear_effects
+    np.testing.assert_allclose(torque, action[3 * len(closed):], rtol=0, atol=1e-9)
+    forces = action[:3 * len(closed)]
+    np.testing.assert_allclose(jacobians.T @ forces + icub.selection.T @ torque,
+                               icub.nonlinear_effects, rtol=0, atol=1e-9)
+    assert forces.reshape(-1, 3)[:, 2].sum() > 0.9 * icub.total_mass * 9.81  # feet carry it
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_twenty_failed_steps_keep_the_standing_icub_up_and_the_controller_recovers(fresh_icub,
+                                                                                  backend):
+    """QPs infeasible for 0.2 s from the first step, then feasible: pelvis within 1 cm."""
+    model = fresh_icub
+    failure = ForcedFailure("torso_pitch")
+    controller = LQPController(model, [JointTask("posture", kp=10.0)], foot_contacts(),
+                               constraints=[failure], settings=SolverSettings(backend))
+    q0 = standing_configuration(model)
+    world, adapter, _ = standing_world(model, controller, q0)
+    pelvis = 0.0
+    with pytest.warns(RuntimeWarning, match="static equilibrium") as record:
+        for step in range(50):
+            failure.active = step < 20
+            world.step(0.01)
+            solution = controller.solution
+            assert np.all(np.isfinite(adapter.tau)) and np.all(np.isfinite(world.q))
+            if step < 20:
+                assert not solution.success and controller.status.startswith("failed")
+                expected = "static equilibrium" if step == 0 else "previous torque"
+                assert solution.fallback == expected
+                assert controller.failure_count == controller.failure_streak == step + 1
+            else:
+                assert solution.success, solution.status
+                assert controller.failure_streak == 0
+            pelvis = max(pelvis, float(np.linalg.norm(world.q[:3] - q0[:3])))
+    assert len([w for w in record if issubclass(w.category, RuntimeWarning)]) == 1
+    assert controller.failure_count == 20
+    assert pelvis < 0.01

@@ -6,13 +6,21 @@ strategy solves the QP (warm-started from the previous step); τ is read from th
 solution. Defaults are the thesis's (§3): |q̇| ≤ 5 rad/s, h1 = 0.2 s, h2 = 0.1 s,
 dt = 0.01 s, ω0 = 1e-7, torque and joint limits from the URDF.
 
-Fallback: when the QP fails (infeasible, not converged, rejected residual) the
-controller applies the torque of its previous step (at the very first step:
-gravity compensation of the actuated joints, τ = −S g(q), i.e. the torques that
-would hold the robot against gravity if its base were fixed), clipped to the torque
-limits. The failure is recorded (:attr:`LQPController.status`,
-:attr:`~LQPController.failure_count`) and warned once per streak of failed steps.
-The returned torque is always finite.
+Fallback policy, when the QP fails (infeasible, not converged, rejected residual):
+
+1. if the controller has a previous torque (solved or itself a fallback), it applies
+   it again, clipped to the torque limits ("previous torque");
+2. otherwise (first step, or after :meth:`LQPController.reset`) it applies the static
+   equilibrium ("static equilibrium"): the least-norm χ = [w_c, τ] with
+   J_cᵀ w_c + Sᵀ τ = n(q, q̇), the equation of motion (Eq. 2.1) at q̈ = 0 over the
+   closed contacts and closures, solved by least squares (no QP), τ clipped to the
+   torque limits. On a floating base it holds the robot through its contacts, where
+   gravity compensation of the joints alone (τ = −S g) leaves the base unsupported.
+
+Every failure is recorded (:attr:`LQPController.status`, the step's
+:class:`ControlSolution`, :attr:`~LQPController.failure_count`,
+:attr:`~LQPController.failure_streak`) and warned once per streak of failed steps. The
+returned torque is always finite.
 """
 
 from __future__ import annotations
@@ -278,11 +286,27 @@ class LQPController:
         return applied.copy()
 
     def _fallback_torque(self) -> tuple[np.ndarray, str]:
+        """The torque of the fallback policy (module docstring) and its name."""
         tau_max = self.torque_limits.tau_max
         if self._previous_torque is not None:
             return np.clip(self._previous_torque, -tau_max, tau_max), "previous torque"
-        holding = -(self.model.selection @ self.model.gravity_force)
-        return np.clip(holding, -tau_max, tau_max), "gravity compensation"
+        return np.clip(self.static_torque(), -tau_max, tau_max), "static equilibrium"
+
+    def static_torque(self) -> np.ndarray:
+        """τ [N·m] (na,) of the least-norm [w_c, τ] with J_cᵀ w_c + Sᵀ τ = n at q̈ = 0.
+
+        Over the closed contacts and closures, at the model's last update (Eq. 2.1 with
+        q̈ = 0; n = N q̇ − g). Least squares: no QP, no limit; zero if not finite.
+        """
+        layout = self.layout
+        wrench_map = layout.wrench_map().copy()  # J_χᵀ = [J_cᵀ Sᵀ] [nv × n_action]
+        for name in layout.wrench_names:
+            if not self.contacts[name].closed:
+                columns = layout.wrench(name)
+                wrench_map[:, columns.start - layout.nv:columns.stop - layout.nv] = 0.0
+        action = np.linalg.lstsq(wrench_map, self.model.nonlinear_effects, rcond=None)[0]
+        torque = action[layout.n_wrench:]
+        return torque if np.all(np.isfinite(torque)) else np.zeros(layout.na)
 
     def _record_measurements(self, x: np.ndarray) -> None:
         for task in self.tasks.values():

@@ -21,7 +21,8 @@ class ControlSolution:
         torque: torque applied [N·m] (na,), ``model.actuated_joint_names`` order.
         acceleration: q̈ of the solution [rad/s², m/s²] (nv,), None after a failure.
         wrenches: {contact or closure: wrench [N, N·m]} of the solution (empty after a failure).
-        fallback: None, ``"previous torque"`` or ``"gravity compensation"``.
+        fallback: None, ``"previous torque"`` or ``"static equilibrium"`` (the policy
+            of :mod:`wbc.lqp.controller`).
         qp: the strategy's :class:`~wbc.solvers.Solution` (None if the problem could not be built).
         update_time, build_time, solve_time: wall-clock times of the model update, of
             building tasks and constraints, and of the QP solve(s) [s].
