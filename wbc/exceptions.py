@@ -59,5 +59,9 @@ class UnknownBackendError(QPError, UnknownNameError):
     """A QP backend that is not supported by wbc or not installed."""
 
 
+class SimulationDiverged(WbcError, ArithmeticError):
+    """A simulated state became non-finite or absurd: the integration cannot go on."""
+
+
 class NoSupportError(WbcError, ValueError):
     """Contact forces that do not push on the floor: the ZMP does not exist."""

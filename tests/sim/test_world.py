@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from wbc import ConfigError, DimensionError, NonFiniteError, UnknownNameError
+from wbc.exceptions import SimulationDiverged
 from wbc.model import FloatingBody, RobotModel
 from wbc.sim import (
     EnergyMonitor,
@@ -184,6 +187,9 @@ def test_bad_states_and_steps_raise(three_r_arm):
         World(three_r_arm, viscosity=np.ones(2))
     with pytest.raises(ConfigError, match="coriolis_scheme"):
         World(three_r_arm, coriolis_scheme="explicit")
+    for bound in (0.0, -1.0, float("inf")):
+        with pytest.raises(ConfigError, match="max_speed"):
+            World(three_r_arm, max_speed=bound)
     with pytest.raises(ConfigError, match="tolerance"):
         GaussSeidel(tolerance=0.0)
     with pytest.raises(ConfigError, match="max_iterations"):
@@ -256,3 +262,53 @@ def test_simulate_follows_the_timeline_and_checks_it(three_r_arm):
         simulate(world, [0.0, 0.1, 0.1])
     with pytest.raises(DimensionError, match="at least 2"):
         simulate(world, [0.0])
+
+
+class StepController:
+    """Adds a fixed generalized force from step ``start`` on (an unstable controller's kick)."""
+
+    def __init__(self, gforce, start: int = 0, impedance=None, name="kick"):
+        self.gforce, self.start, self.impedance, self.name = gforce, start, impedance, name
+        self.calls = 0
+
+    def init(self, world):
+        self.nv = world.model.nv
+
+    def update(self, dt):
+        self.calls += 1
+        on = self.calls > self.start
+        return (self.gforce if on else np.zeros(self.nv)), (self.impedance if on else None)
+
+
+def test_a_velocity_beyond_the_bound_stops_the_simulation_and_names_it(three_r_arm):
+    """1e7 N·m on j1 from the fourth step: |q̇| > 1e4 rad/s; the state stays at t = 0.03 s."""
+    world = World(three_r_arm, q=np.array([0.0, 0.3, 0.2]))
+    world.add_controller(StepController(np.array([0.0, 1e7, 0.0]), start=3))
+    for _ in range(3):
+        world.step(0.01)
+    q, v, t = world.q, world.v, world.t
+    with pytest.raises(SimulationDiverged, match=r"at t = 0\.03 s .*beyond the bound "
+                                                 r"max_speed = 10000 .*j1 = ") as info:
+        world.step(0.01)
+    assert str(info.value).endswith("; the state is left at t = 0.03 s")
+    np.testing.assert_array_equal(world.q, q)
+    np.testing.assert_array_equal(world.v, v)
+    assert world.t == t
+    # a looser bound lets the same kick through
+    loose = World(three_r_arm, q=np.array([0.0, 0.3, 0.2]), max_speed=1e7)
+    loose.add_controller(StepController(np.array([0.0, 1e7, 0.0])))
+    loose.step(0.01)
+    assert 1e4 < np.abs(loose.v).max() < 1e7
+
+
+def test_a_non_finite_velocity_stops_the_simulation(three_r_arm):
+    """An impedance cancelling M/dt + N makes the world impedance singular: q̇ is not finite."""
+    world = World(three_r_arm, q=np.array([0.0, 0.3, 0.2]), v=np.full(3, 0.1))
+    three_r_arm.update(world.q, world.v)
+    cancelling = three_r_arm.mass_matrix / 0.01 + three_r_arm.coriolis_matrix
+    world.add_controller(StepController(np.ones(3), impedance=cancelling))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the singular factorisation warns too
+        with pytest.raises(SimulationDiverged, match=r"at t = 0 s .*non-finite for j0 = "):
+            world.step(0.01)
+    assert world.t == 0.0 and np.all(np.isfinite(world.q))

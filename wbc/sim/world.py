@@ -24,7 +24,13 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
-from wbc.exceptions import ConfigError, DimensionError, NonFiniteError, UnknownNameError
+from wbc.exceptions import (
+    ConfigError,
+    DimensionError,
+    NonFiniteError,
+    SimulationDiverged,
+    UnknownNameError,
+)
 from wbc.model import RobotModel
 from wbc.model.robot_model import check_vector
 from wbc.model.shapes import Shape, check_frame, check_pair
@@ -37,6 +43,10 @@ from wbc.sim.soft_finger_contact import SoftFingerContact
 STEP_PARTS = ("model_update", "controllers", "constraints", "integration")
 #: Time discretisation of the Coriolis term N q̇: at t + dt (Eq. 1.42) or trapezoidal.
 CORIOLIS_SCHEMES = ("implicit", "trapezoidal")
+#: Default bound on every generalized speed |q̇_i| [rad/s or m/s]: far above what a
+#: mechanism reaches (a humanoid's joints: tens of rad/s), while a diverging integration,
+#: which grows geometrically from step to step, crosses it within a few steps.
+DEFAULT_MAX_SPEED = 1e4
 
 
 def _viscosity_matrix(viscosity, nv: int) -> np.ndarray:
@@ -65,6 +75,10 @@ class World:
         v: initial velocity (nv,), default zero.
         viscosity: generalized viscosity B [N·m·s/rad]: None (zero), scalar, (nv,) or (nv, nv).
         solver: Gauss-Seidel settings (tolerance, iteration cap, warm start).
+        coriolis_scheme: ``"implicit"`` (Eq. 1.42) or ``"trapezoidal"``.
+        max_speed: bound on every |q̇_i| [rad/s, m/s]; a step whose new velocity is
+            non-finite or beyond it raises :class:`~wbc.exceptions.SimulationDiverged`
+            and leaves the state as it was.
     """
 
     def __init__(
@@ -76,6 +90,7 @@ class World:
         *,
         solver: GaussSeidel | None = None,
         coriolis_scheme: str = "implicit",
+        max_speed: float = DEFAULT_MAX_SPEED,
     ) -> None:
         self.model = model
         self._q = model.neutral() if q is None else check_vector("q", q, model.nq).copy()
@@ -86,6 +101,14 @@ class World:
         if coriolis_scheme not in CORIOLIS_SCHEMES:
             raise ConfigError(f"coriolis_scheme must be one of {CORIOLIS_SCHEMES}, got {coriolis_scheme!r}")
         self.coriolis_scheme = coriolis_scheme
+        max_speed = float(max_speed)
+        if not (math.isfinite(max_speed) and max_speed > 0.0):
+            raise ConfigError(f"max_speed must be positive and finite, got {max_speed}")
+        self.max_speed = max_speed
+        self._dof_names = tuple(
+            name if model.v_slice(name).stop - model.v_slice(name).start == 1 else f"{name}[{i}]"
+            for name in model.joint_names
+            for i in range(model.v_slice(name).stop - model.v_slice(name).start))
         self.controllers: list[Controller] = []
         self._controller_names: list[str] = []
         self.constraints: list[Constraint] = []
@@ -261,8 +284,7 @@ class World:
         self.constraint_solution = solution
         after_constraints = clock()
 
-        if not np.all(np.isfinite(velocity)):
-            raise NonFiniteError(f"the velocity became non-finite at t = {self.t:.6g} s (dt = {dt:g} s)")
+        self._check_divergence(velocity, dt)
         self._q = model.integrate(self._q, velocity * dt)  # Eq. 1.54 / exponential map
         self._v = velocity
         self.t += dt
@@ -274,6 +296,22 @@ class World:
             "constraints": after_constraints - after_controllers,
             "integration": end - after_constraints,
         }
+
+    def _check_divergence(self, velocity: np.ndarray, dt: float) -> None:
+        """Raise SimulationDiverged if q̇(t + dt) is non-finite or some |q̇_i| > max_speed."""
+        speed = np.abs(velocity)
+        if np.all(speed <= self.max_speed):  # False for NaN as well
+            return
+        bad = np.flatnonzero(~(speed <= self.max_speed))
+        names = ", ".join(f"{self._dof_names[i]} = {velocity[i]:.3g}" for i in bad[:5])
+        more = f" and {bad.size - 5} more" if bad.size > 5 else ""
+        if np.all(np.isfinite(velocity)):
+            what = f"beyond the bound max_speed = {self.max_speed:g} [rad/s, m/s]"
+        else:
+            what = "non-finite"
+        raise SimulationDiverged(
+            f"the simulation diverged at t = {self.t:.6g} s (dt = {dt:g} s): the new velocity "
+            f"is {what} for {names}{more}; the state is left at t = {self.t:.6g} s")
 
     def _check_controller_output(self, name: str, gforce: np.ndarray, impedance) -> None:
         nv = self.model.nv
