@@ -12,11 +12,8 @@ simulated CoM is within 0.65 mm of the reference; the rest is the upper body's r
 angular momentum about the CoM, L̇/(m g), which the LIPM leaves out (the multi-body ZMP
 with it matches the measured one to 0.05 µm).
 
-With the posture at ω² = 1e-8 the QP's Hessian spans 1 down to the regularisation
-ω0² = 1e-14: the active-set and direct backends solve it, the iterative ones (piqp,
-osqp) stop at their iteration limit within the first steps, and proxqp reaches its
-tolerance only slowly (≈ 140 s for the 5 s run), cvxopt takes 18-30 s: both are
-marked slow; daqp, quadprog and clarabel check the same in seconds.
+Every backend runs the 5 s at dt = 0.01 (cvxopt, ≈ 19 s, is marked slow); daqp and
+quadprog also run at dt = 0.005.
 """
 
 from __future__ import annotations
@@ -39,15 +36,7 @@ from wbc.sim import ZMPMonitor
 from wbc.tasks import JointTask, SinusoidalZMP, ZMPPreviewController, ZMPPreviewTask
 
 AMPLITUDE, PERIOD = 0.02, 1.0  # [m], [s]
-ILL_CONDITIONED = pytest.mark.xfail(
-    strict=True, reason="iteration limit: posture ω² = 1e-8 against ω0² = 1e-14 (solver layer)"
-)
-BACKEND_MARKS = {
-    "piqp": [ILL_CONDITIONED],
-    "osqp": [ILL_CONDITIONED],
-    "cvxopt": [pytest.mark.slow],
-    "proxqp": [pytest.mark.slow],
-}
+SLOW_BACKENDS = ("cvxopt",)
 
 
 @dataclass
@@ -125,7 +114,8 @@ def check(figures: SwingFigures) -> None:
 
 
 @pytest.mark.parametrize(
-    "backend", [pytest.param(b, marks=BACKEND_MARKS.get(b, []), id=b) for b in BACKENDS]
+    "backend",
+    [pytest.param(b, marks=[pytest.mark.slow] * (b in SLOW_BACKENDS), id=b) for b in BACKENDS],
 )
 def test_icub_swings_its_zmp_on_the_reference(backend):
     check(run_swinging(backend, 0.01))
