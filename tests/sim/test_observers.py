@@ -62,7 +62,9 @@ def test_hdf5_log_is_written_and_read_back(pendulum, ball, tmp_path):
     world.add_controller(WeightController())
     world.add_controller(TorqueController(Zero(), name="motors"))
     limits = world.add_constraint(JointLimits(["j0"], lower=[-0.2], upper=[0.6]))
-    contact = world.add_contact(Sphere("tip_ball", "tip", radius=0.05), Plane("floor", "universe"), mu=0.5)
+    # the tip hangs 1.28 m below the pivot: the floor 8 mm under its ball, so the contact engages
+    floor = Plane("floor", "universe", offset=-1.34)
+    contact = world.add_contact(Sphere("tip_ball", "tip", radius=0.05), floor, mu=0.5)
     path = tmp_path / "run.h5"
     energy = EnergyMonitor()
     timeline = np.linspace(0.0, 0.2, 21)
@@ -81,6 +83,7 @@ def test_hdf5_log_is_written_and_read_back(pendulum, ball, tmp_path):
         assert file["constraints/joint_limits/active"].dtype == bool
         assert file["constraints/tip_ball-floor/force"].shape == (21, 3)
         assert file["constraints/tip_ball-floor/active"][-1] == contact.is_active()
+        assert file["constraints/tip_ball-floor/active"][:].any()  # the ball did touch the floor
         assert file["gauss_seidel/iterations"][-1] == world.gs_iterations
         pendulum.update(world.q, world.v)
         for frame in ("link0", "tip"):  # requested frame and the shape's frame
