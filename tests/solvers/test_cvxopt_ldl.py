@@ -1,4 +1,4 @@
-"""cvxopt with its LDLᵀ KKT solver: whole-body-shaped QPs, infinite bounds, multipliers."""
+"""cvxopt, chol2 then LDLᵀ KKT solver: whole-body-shaped QPs, infinite bounds, multipliers."""
 
 from __future__ import annotations
 
@@ -51,6 +51,7 @@ def test_a_whole_body_shaped_qp_rejected_by_the_default_kkt_solver_is_solved(rng
             qpsolvers.solve_problem(problem, "cvxopt")
         solution = solve_with_cvxopt(problem, **TOLERANCE_OPTIONS)
         assert solution.found and solution.extras["status"] == "optimal"
+        assert solution.extras["kktsolver"] == "ldl"
         kkt = kkt_residuals(problem, solution.x, solution.y, solution.z, solution.z_box)
         assert kkt.within(1e-10, margin=10.0), kkt
         # the tasked accelerations are those of the exact active-set answer
@@ -65,7 +66,7 @@ def test_infinite_bounds_are_no_rows_and_box_multipliers_carry_their_sign():
     problem = build_qp([Objective(np.eye(3), c)], Constraints(3, lb=lb, ub=ub),
                        regularization=0.0)
     solution = solve_with_cvxopt(problem, **TOLERANCE_OPTIONS)
-    assert solution.found
+    assert solution.found and solution.extras["kktsolver"] == "chol2"  # well posed: no retry
     expected = np.clip(c, lb, ub)
     np.testing.assert_allclose(solution.x, expected, rtol=0, atol=1e-8)
     np.testing.assert_allclose(solution.z_box, c - expected, rtol=0, atol=1e-8)

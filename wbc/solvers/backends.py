@@ -32,9 +32,9 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
     dwarfs ω0² on whole-body problems: they state their QPs with a diagonal cost
     (:mod:`wbc.solvers.least_squares`), which every backend factorises exactly, and
     nothing is added to the cost.
-(f) called directly with its LDLᵀ KKT solver (:mod:`wbc.solvers.cvxopt_ldl`): the
-    default one, the only one qpsolvers reaches, rejects the whole-body QPs as
-    rank-deficient.
+(f) called directly (:mod:`wbc.solvers.cvxopt_ldl`): its default KKT solver, the only
+    one qpsolvers reaches, rejects the whole-body QPs as rank-deficient; the LDLᵀ one
+    solves again whatever it rejects or leaves unfinished.
 
 Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
 table above, and its entries in the test tables (``tests/solvers``).

@@ -1,11 +1,14 @@
-"""cvxopt called directly, with its LDLᵀ KKT solver.
+"""cvxopt called directly, with its LDLᵀ KKT solver where its default one gives up.
 
 qpsolvers calls ``cvxopt.solvers.qp`` with its default KKT solver ("chol2"), which
 factorises P + GᵀG + AᵀA by Cholesky and rejects any problem whose
 [P; A; G] looks rank-deficient ("Rank(A) < p or Rank([P; A; G]) < n"): every iCub
-QP, where P carries curvature ω0² = 1e-14 in the directions no task constrains.
-The ``"ldl"`` KKT solver factorises the whole KKT matrix [P Aᵀ Gᵀ; A 0 0; G 0 −W²]
-instead and only needs it to be non-singular, which the same QPs are.
+QP as the controller states it, where P carries curvature ω0² = 1e-14 in the
+directions no task constrains. The ``"ldl"`` KKT solver factorises the whole KKT
+matrix [P Aᵀ Gᵀ; A 0 0; G 0 −W²] instead and only needs it to be non-singular, which
+the same QPs are. It is also 2.8 times slower on the strategies' QPs (diagonal cost,
+no equality: 24.5 against 8.8 ms per iCub step), which "chol2" solves: so "chol2" runs
+first and "ldl" solves again whatever it rejects or leaves unfinished.
 
 Bounds are passed as rows of G; an infinite bound is no constraint and is dropped
 (qpsolvers would pass it as a row with h = ±inf, which cvxopt cannot handle). The
@@ -23,6 +26,8 @@ import numpy as np
 import qpsolvers
 from qpsolvers.exceptions import ParamError
 
+#: KKT solvers tried in turn: the next one runs when the previous raises or stops short.
+KKT_SOLVERS = ("chol2", "ldl")
 #: cvxopt.solvers.qp options (``show_progress`` is always False here).
 CVXOPT_OPTIONS = frozenset({"abstol", "reltol", "feastol", "maxiters", "refinement", "kktreg"})
 
@@ -47,7 +52,7 @@ def _bound_rows(lower: np.ndarray | None, upper: np.ndarray | None, n: int
 
 def solve_with_cvxopt(problem: qpsolvers.Problem, initvals: np.ndarray | None = None,
                       **options: Any) -> qpsolvers.Solution:
-    """Solve ``problem`` with ``cvxopt.solvers.qp(..., kktsolver="ldl")``.
+    """Solve ``problem`` with ``cvxopt.solvers.qp``, "chol2" then "ldl" (module docstring).
 
     Args:
         problem: dense QP (min ½ xᵀPx + qᵀx s.t. G x ≤ h, A x = b, lb ≤ x ≤ ub).
@@ -57,11 +62,13 @@ def solve_with_cvxopt(problem: qpsolvers.Problem, initvals: np.ndarray | None = 
     Returns:
         ``found`` when cvxopt reports "optimal"; x and the multipliers whenever it
         returns a point (also on "unknown", for the caller to judge);
-        ``extras = {"status", "iterations"}``.
+        ``extras = {"status", "iterations", "kktsolver"}`` (iterations summed over the
+        KKT solvers tried).
 
     Raises:
         ParamError: an option cvxopt does not know.
-        ValueError, ArithmeticError: cvxopt's own failures (singular KKT matrix, ...).
+        ValueError, ArithmeticError: the last KKT solver's own failure (singular KKT
+            matrix, ...).
     """
     from cvxopt import solvers
 
@@ -83,11 +90,22 @@ def solve_with_cvxopt(problem: qpsolvers.Problem, initvals: np.ndarray | None = 
     if initvals is not None:
         arguments["initvals"] = {"x": _matrix(np.asarray(initvals, dtype=float).reshape(-1, 1))}
     start = time.perf_counter()
-    result = solvers.qp(_matrix(P), _matrix(q.reshape(-1, 1)), kktsolver="ldl",
-                        options={**options, "show_progress": False}, **arguments)
+    iterations = 0
+    for attempt, kktsolver in enumerate(KKT_SOLVERS, start=1):
+        try:
+            result = solvers.qp(_matrix(P), _matrix(q.reshape(-1, 1)), kktsolver=kktsolver,
+                                options={**options, "show_progress": False}, **arguments)
+        except (ValueError, ArithmeticError):
+            if attempt == len(KKT_SOLVERS):
+                raise
+            continue
+        iterations += result["iterations"]
+        if result["status"] == "optimal":
+            break
     solution = qpsolvers.Solution(problem)
     solution.solve_time = time.perf_counter() - start
-    solution.extras = {"status": result["status"], "iterations": result["iterations"]}
+    solution.extras = {"status": result["status"], "iterations": iterations,
+                       "kktsolver": kktsolver}
     solution.found = result["status"] == "optimal"
     if result["x"] is None:
         return solution
