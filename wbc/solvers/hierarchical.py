@@ -25,9 +25,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.solvers.build import DEFAULT_REGULARIZATION, weighted_rows
+from wbc.solvers.build import weighted_rows
 from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, RowSpace, independent_equalities
+from wbc.solvers.equalities import RowSpace, independent_equalities
 from wbc.solvers.least_squares import state_least_squares
 from wbc.solvers.objective import Objective
 from wbc.solvers.settings import SolverSettings
@@ -58,10 +58,6 @@ class HierarchicalStrategy(Strategy):
         regularization: ω0 of T0 = ‖x‖² added to every level (cost ω0² ‖x‖²).
         rank_tolerance: sine below which a stacked equality row counts as dependent.
     """
-
-    def __init__(self, regularization: float = DEFAULT_REGULARIZATION,
-                 rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
-        super().__init__(regularization, rank_tolerance)
 
     def solve(self, levels: Levels, constraints: Constraints | None,
               settings: SolverSettings) -> Solution:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import dataclasses
 
-from wbc.solvers.build import DEFAULT_REGULARIZATION, weighted_rows
+from wbc.solvers.build import weighted_rows
 from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import DEFAULT_RANK_TOLERANCE, independent_equalities
+from wbc.solvers.equalities import independent_equalities
 from wbc.solvers.least_squares import state_least_squares
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
@@ -34,10 +34,6 @@ class WeightedStrategy(Strategy):
         rank_tolerance: dependent equality rows, and task directions, are dropped below
             this sine (relative singular value).
     """
-
-    def __init__(self, regularization: float = DEFAULT_REGULARIZATION,
-                 rank_tolerance: float = DEFAULT_RANK_TOLERANCE) -> None:
-        super().__init__(regularization, rank_tolerance)
 
     def solve(self, levels: Levels, constraints: Constraints | None,
               settings: SolverSettings) -> Solution:
