@@ -72,6 +72,7 @@ def upper_acceleration_bound(
         critical = np.clip(critical, step, horizon)
         at_step = _bound_at(gap, rate, step)
         bound = np.minimum.reduce((at_horizon, at_step, _bound_at(gap, rate, critical)))
-    behind = np.minimum(at_horizon, np.maximum(at_step, at_horizon - recovery))
+        # inf − inf where there is no limit: masked below
+        behind = np.minimum(at_horizon, np.maximum(at_step, at_horizon - recovery))
     bound = np.where(gap >= 0.0, bound, behind)
     return np.where(np.isinf(gap), np.inf, bound)
