@@ -197,7 +197,7 @@ def run_walk(backend: str = "daqp", dt: float = 0.01, displacement=(0.0, 0.0), t
 
 
 def check_walk(figures: WalkFigures, height: float = 0.01) -> None:
-    """The acceptance criteria of a walk (issue: walking, items 2-3)."""
+    """The acceptance criteria of a walk (thesis §3.1.2 and B.2.3 experiments)."""
     assert figures.failures == 0
     assert figures.goal_error < 0.03
     assert figures.heading_error < 0.05
