@@ -60,3 +60,11 @@ def test_wrench_task_uses_the_measurement_in_its_servo(icub_state):
     np.testing.assert_allclose(vector, [0.0, 0.0, 40.0])  # 30 + 1·(30 − 20)
     with pytest.raises(DimensionError, match="measured"):
         task.measure([1.0, 2.0])
+
+
+@pytest.mark.parametrize("joints", [[], ["l_knee", "l_knee"]])
+def test_torque_task_joints_must_be_distinct_names(joints):
+    from wbc import ConfigError
+
+    with pytest.raises(ConfigError, match="task 'tau': joints"):
+        TorqueTask("tau", joints)

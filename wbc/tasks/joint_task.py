@@ -16,6 +16,7 @@ import pinocchio as pin
 
 from wbc.exceptions import ConfigError, DimensionError, UnknownNameError
 from wbc.tasks.acceleration_task import AccelerationTask
+from wbc.tasks.task import check_joint_names
 from wbc.tasks.trajectory import Setpoint, Trajectory
 
 if TYPE_CHECKING:
@@ -42,13 +43,7 @@ class JointTask(AccelerationTask):
         target: Mapping[str, float] | np.ndarray | None = None,
         **options,
     ) -> None:
-        if joints is not None:
-            joints = tuple(joints)
-            if len(joints) == 0:
-                raise ConfigError(f"task {name!r}: joints must name at least one joint")
-            if len(set(joints)) != len(joints):
-                raise ConfigError(f"task {name!r}: joints are repeated in {joints}")
-        self.joints: tuple[str, ...] | None = joints
+        self.joints: tuple[str, ...] | None = check_joint_names(name, joints)
         super().__init__(name, target=target, **options)
         self._q_indices = np.zeros(0, dtype=int)
         self._v_indices = np.zeros(0, dtype=int)

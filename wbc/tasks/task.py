@@ -11,6 +11,7 @@ Tasks know nothing of solvers: ``wbc.lqp`` turns the terms into QP objectives.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,6 +32,18 @@ def check_weight(task: str, weight: float | WeightSchedule) -> float | WeightSch
     if not np.isfinite(value) or value < 0.0:
         raise ConfigError(f"task {task!r}: weight must be finite and non-negative, got {weight}")
     return value
+
+
+def check_joint_names(task: str, joints: Sequence[str] | None) -> tuple[str, ...] | None:
+    """``joints`` as a tuple of distinct names (None: every actuated joint, resolved later)."""
+    if joints is None:
+        return None
+    joints = tuple(joints)
+    if len(joints) == 0:
+        raise ConfigError(f"task {task!r}: joints must name at least one joint")
+    if len(set(joints)) != len(joints):
+        raise ConfigError(f"task {task!r}: joints are repeated in {joints}")
+    return joints
 
 
 class Task(ABC):

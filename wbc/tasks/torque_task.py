@@ -9,6 +9,7 @@ import numpy as np
 
 from wbc.exceptions import ConfigError, UnknownNameError
 from wbc.tasks.layout import DecisionLayout
+from wbc.tasks.task import check_joint_names
 from wbc.tasks.wrench_task import WrenchTask
 
 if TYPE_CHECKING:
@@ -35,11 +36,7 @@ class TorqueTask(WrenchTask):
         target: Mapping[str, float] | np.ndarray | None = None,
         **options,
     ) -> None:
-        if joints is not None:
-            joints = tuple(joints)
-            if not joints or len(set(joints)) != len(joints):
-                raise ConfigError(f"task {name!r}: joints must be distinct names, got {joints}")
-        self.joints: tuple[str, ...] | None = joints
+        self.joints: tuple[str, ...] | None = check_joint_names(name, joints)
         self._dict_target = target if isinstance(target, Mapping) else None
         super().__init__(name, target=None if self._dict_target is not None else target, **options)
         self._actuated = np.zeros(0, dtype=int)
