@@ -233,3 +233,14 @@ def test_twenty_failed_steps_keep_the_standing_icub_up_and_the_controller_recove
     assert len([w for w in record if issubclass(w.category, RuntimeWarning)]) == 1
     assert controller.failure_count == 20
     assert pelvis < 0.01
+
+
+def test_a_malformed_state_is_rejected_before_anything_is_solved(heavy_arm):
+    from wbc import DimensionError, NonFiniteError
+
+    controller = LQPController(heavy_arm, [JointTask("arm", kp=10.0)], settings=SolverSettings("daqp"))
+    with pytest.raises(DimensionError, match=r"q must have shape \(3,\)"):
+        controller.update(np.zeros(4), np.zeros(3), 0.0)
+    with pytest.raises(NonFiniteError, match=r"v has non-finite entries at indices \[1\]"):
+        controller.update(np.zeros(3), np.array([0.0, np.nan, 0.0]), 0.0)
+    assert controller.step_count == 0

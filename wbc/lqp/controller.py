@@ -49,7 +49,6 @@ from wbc.lqp.limits import (
 )
 from wbc.lqp.problem import STRATEGIES, LQPProblem, ProblemBuilder
 from wbc.lqp.solution import ControlSolution
-from wbc.model.robot_model import check_vector
 from wbc.solvers import (
     DEFAULT_REGULARIZATION,
     HierarchicalStrategy,
@@ -238,11 +237,9 @@ class LQPController:
 
     def update(self, q: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
         """Torques τ [N·m] (na,), ``model.actuated_joint_names`` order, for state (q, v) at t."""
-        q = check_vector("q", q, self.model.nq)
-        v = check_vector("v", v, self.model.nv)
         clock = time.perf_counter
         start = clock()
-        self.model.update(q, v)
+        self.model.update(q, v)  # rejects a wrong size or NaN, naming q or v
         updated = clock()
         if self.torque_rate_limit is not None:
             self.torque_rate_limit.set_previous_torque(self._previous_torque)
@@ -302,8 +299,7 @@ class LQPController:
         wrench_map = layout.wrench_map().copy()  # J_χᵀ = [J_cᵀ Sᵀ] [nv × n_action]
         for name in layout.wrench_names:
             if not self.contacts[name].closed:
-                columns = layout.wrench(name)
-                wrench_map[:, columns.start - layout.nv:columns.stop - layout.nv] = 0.0
+                wrench_map[:, layout.action_wrench(name)] = 0.0
         action = np.linalg.lstsq(wrench_map, self.model.nonlinear_effects, rcond=None)[0]
         torque = action[layout.n_wrench:]
         return torque if np.all(np.isfinite(torque)) else np.zeros(layout.na)

@@ -101,6 +101,11 @@ class DecisionVector:
         except KeyError:
             raise UnknownNameError("contact or closure", name, self._sources) from None
 
+    def action_wrench(self, name: str) -> slice:
+        """Columns of the wrench of contact or closure ``name`` in χ = [w_c, τ]."""
+        columns = self.wrench(name)
+        return slice(columns.start - self.nv, columns.stop - self.nv)
+
     def source(self, name: str) -> WrenchSource:
         self.wrench(name)
         return self._sources[name]
@@ -118,10 +123,7 @@ class DecisionVector:
         The returned array is reused at the next call.
         """
         for name, source in self._sources.items():
-            columns = self._slices[name]
-            self._wrench_map[:, columns.start - self.nv:columns.stop - self.nv] = (
-                source.jacobian(self.model).T
-            )
+            self._wrench_map[:, self.action_wrench(name)] = source.jacobian(self.model).T
         return self._wrench_map
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
