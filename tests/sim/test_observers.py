@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from wbc.exceptions import ConfigError
 from wbc.sim import (
     EnergyMonitor,
     Hdf5Logger,
@@ -111,3 +112,33 @@ def test_hdf5_log_keeps_the_steps_done_before_an_error(pendulum, tmp_path):
         simulate(world, np.linspace(0.0, 1.0, 101), [Hdf5Logger(path)])
     with h5py.File(path, "r") as file:
         assert file["q"].shape == (4, 3)  # the initial state and three steps
+
+
+def test_hdf5_log_records_added_channels_datasets_and_attributes(pendulum, tmp_path):
+    world = World(pendulum, np.array([0.5, 0.2, -0.3]))
+    world.add_controller(WeightController())
+    logger = Hdf5Logger(tmp_path / "extra.h5")
+    logger.add_channel("extra/time_squared", lambda: world.t ** 2)
+    logger.add_channel("extra/q_copy", lambda: world.q, shape=(3,))
+    logger.add_dataset("static/table", np.arange(6.0).reshape(2, 3))
+    logger.attrs["experiment"] = "pendulum"
+    logger.group_attrs["extra"] = {"unit": "s2"}
+    with pytest.raises(ConfigError, match="already recorded"):
+        logger.add_channel("extra/q_copy", lambda: world.q, shape=(3,))
+    timeline = np.linspace(0.0, 0.1, 11)
+    simulate(world, timeline, [logger])
+    assert logger.rows == 11 and logger.series["extra/q_copy"].shape == (11, 3)
+    with h5py.File(logger.path, "r") as file:
+        np.testing.assert_allclose(file["extra/time_squared"][:], timeline ** 2, atol=1e-15)
+        np.testing.assert_allclose(file["extra/q_copy"][:], file["q"][:])
+        np.testing.assert_array_equal(file["static/table"][:], np.arange(6.0).reshape(2, 3))
+        assert file.attrs["experiment"] == "pendulum"
+        assert file["extra"].attrs["unit"] == "s2"
+
+
+def test_hdf5_channel_cannot_replace_a_layout_dataset(pendulum, tmp_path):
+    world = World(pendulum, np.array([0.5, 0.2, -0.3]))
+    logger = Hdf5Logger(tmp_path / "clash.h5")
+    logger.add_channel("q", lambda: world.q, shape=(3,))
+    with pytest.raises(ConfigError, match="collides"):
+        simulate(world, np.linspace(0.0, 0.1, 11), [logger])

@@ -28,20 +28,28 @@ applied during the step that ended there, zero in row 0):
 The frames recorded are ``frames`` plus those of the world's shapes (not the world
 frame): with q and the model's URDF a viewer can draw every link, and the frames give
 the objects and shapes directly. Data are kept in memory and written by ``finish()``.
+
+Other packages add their own series with :meth:`Hdf5Logger.add_channel` (sampled at
+every row, the initial one included), static datasets with :meth:`Hdf5Logger.add_dataset`,
+and attributes through :attr:`Hdf5Logger.attrs` and :attr:`Hdf5Logger.group_attrs`;
+during a run, :attr:`Hdf5Logger.series` holds the arrays, filled up to
+:attr:`Hdf5Logger.rows` (a live viewer reads them).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
+from wbc.exceptions import ConfigError
 from wbc.model.shapes import WORLD_FRAME
 from wbc.sim.controllers import TorqueController
 
@@ -64,6 +72,38 @@ class Hdf5Logger:
         self.path = Path(path)
         self.frames = tuple(frames)
         self.name = name
+        #: Root attributes written by :meth:`finish` besides the layout's own.
+        self.attrs: dict[str, object] = {}
+        #: {group path: {attribute: value}} written by :meth:`finish`.
+        self.group_attrs: dict[str, dict[str, object]] = {}
+        self._channels: dict[str, tuple[Callable[[], ArrayLike], tuple[int, ...], type]] = {}
+        self._datasets: dict[str, np.ndarray] = {}
+        self._series: dict[str, np.ndarray] = {}
+        self._rows = 0
+
+    def add_channel(self, key: str, sample: Callable[[], ArrayLike], shape: tuple[int, ...] = (),
+                    dtype: type = float) -> None:
+        """Record ``sample()`` (an array of ``shape``) at every row as dataset ``key``.
+
+        Must be called before the simulation starts (before :meth:`init`).
+        """
+        if key in self._channels:
+            raise ConfigError(f"{self.name}: channel {key!r} is already recorded")
+        self._channels[key] = (sample, tuple(shape), dtype)
+
+    def add_dataset(self, key: str, data: ArrayLike) -> None:
+        """Write ``data`` as dataset ``key`` at :meth:`finish` (static, not per row)."""
+        self._datasets[key] = np.asarray(data)
+
+    @property
+    def series(self) -> Mapping[str, np.ndarray]:
+        """{dataset key: preallocated (T, ...) array}, rows filled up to :attr:`rows`."""
+        return self._series
+
+    @property
+    def rows(self) -> int:
+        """Number of rows recorded so far."""
+        return self._rows
 
     def init(self, world: World, timeline: np.ndarray) -> None:
         self._world = world
@@ -101,6 +141,10 @@ class Hdf5Logger:
                 )
         for frame in self._frames:
             self._series[f"frames/{frame}"] = np.zeros((rows, 7))
+        for key, (_, shape, dtype) in self._channels.items():
+            if key in self._series:
+                raise ConfigError(f"{self.name}: channel {key!r} collides with the layout's dataset")
+            self._series[key] = np.zeros((rows, *shape), dtype=dtype)
         self._record(initial=True)
 
     def _record(self, initial: bool = False) -> None:
@@ -118,6 +162,8 @@ class Hdf5Logger:
         series["energy/total"][row] = kinetic + potential
         for frame in self._frames:
             series[f"frames/{frame}"][row] = pin.SE3ToXYZQUAT(model.frame_placement(frame))
+        for key, (sample, _, _) in self._channels.items():
+            series[key][row] = sample()
         if not initial:
             series["gforce"][row] = world.applied_gforce
             series["constraint_gforce"][row] = world.constraint_gforce
@@ -148,11 +194,19 @@ class Hdf5Logger:
             file.attrs["actuated_joint_names"] = json.dumps(list(model.actuated_joint_names))
             file.attrs["urdf_path"] = str(model.urdf_path or "")
             file.attrs["gravity"] = np.asarray(model.model.gravity.linear)
+            for key, value in self.attrs.items():
+                file.attrs[key] = value
             for key, values in self._series.items():
                 file.create_dataset(key, data=values[: self._rows])
+            for key, data in self._datasets.items():
+                file.create_dataset(key, data=data)
             for shape in world.shapes.values():
                 group = file.require_group(f"shapes/{shape.name}")
                 group.attrs["kind"] = type(shape).__name__
                 for field in dataclasses.fields(shape):
                     if field.name != "name":
                         group.attrs[field.name] = getattr(shape, field.name)
+            for path, attributes in self.group_attrs.items():
+                group = file.require_group(path)
+                for key, value in attributes.items():
+                    group.attrs[key] = value
