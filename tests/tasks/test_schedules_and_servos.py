@@ -3,10 +3,18 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from wbc import ConfigError
-from wbc.tasks import JointTask, MinimumJerkTrajectory, PDServo, SampledTrajectory, WeightSchedule
+from wbc.tasks import (
+    JointTask,
+    MinimumJerkPose,
+    MinimumJerkTrajectory,
+    PDServo,
+    SampledTrajectory,
+    WeightSchedule,
+)
 
 
 def test_logarithmic_transition_follows_eq_2_50():
@@ -60,3 +68,23 @@ def test_pd_servo_defaults_to_critical_damping():
                                [1.0 + 1.6 - 1.6])
     with pytest.raises(ConfigError, match="kp"):
         PDServo(kp=-1.0)
+
+
+def test_minimum_jerk_pose_reaches_the_goal_with_consistent_rates():
+    start = pin.SE3(pin.rpy.rpyToMatrix(0.1, -0.2, 0.3), np.array([0.1, 0.2, 0.3]))
+    goal = pin.SE3(pin.rpy.rpyToMatrix(-0.4, 0.5, 1.2), np.array([-0.2, 0.4, 0.1]))
+    path = MinimumJerkPose(start, goal, duration=2.0, t_start=1.0)
+    assert path(0.0).position.isApprox(start) and path(5.0).position.isApprox(goal)
+    np.testing.assert_allclose(path(1.0).velocity, 0.0, atol=1e-15)
+    np.testing.assert_allclose(path(3.0).acceleration, 0.0, atol=1e-12)
+    h = 1e-6
+    for t in (1.3, 2.0, 2.7):
+        before, now, after = path(t - h), path(t), path(t + h)
+        # the twist is the derivative of the pose in world axes: linear and angular parts
+        linear = (after.position.translation - before.position.translation) / (2 * h)
+        angular = pin.log3(after.position.rotation @ before.position.rotation.T) / (2 * h)
+        np.testing.assert_allclose(now.velocity, np.concatenate([linear, angular]), atol=1e-7)
+        np.testing.assert_allclose(now.acceleration, (after.velocity - before.velocity) / (2 * h),
+                                   atol=1e-6)
+    with pytest.raises(ConfigError, match="duration"):
+        MinimumJerkPose(start, goal, duration=0.0)

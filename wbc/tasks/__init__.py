@@ -18,6 +18,7 @@ from wbc.tasks.swing_trajectory import FootPath, SwingFootTrajectory
 from wbc.tasks.task import Task
 from wbc.tasks.torque_task import TorqueTask
 from wbc.tasks.trajectory import (
+    MinimumJerkPose,
     MinimumJerkTrajectory,
     SampledTrajectory,
     Setpoint,
@@ -63,6 +64,7 @@ __all__ = [
     "ForcePIServo",
     "FrameTask",
     "JointTask",
+    "MinimumJerkPose",
     "MinimumJerkTrajectory",
     "PDServo",
     "PreviewPrediction",

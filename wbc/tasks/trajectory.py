@@ -73,6 +73,36 @@ class MinimumJerkTrajectory:
         return TrajectoryPoint(self.start + shape * delta, rate * delta, curvature * delta)
 
 
+class MinimumJerkPose:
+    """A pose moving from ``start`` to ``goal`` (``pin.SE3``) in ``duration`` [s] from ``t_start``.
+
+    Position along the fifth-order polynomial s(t) of :class:`MinimumJerkTrajectory`,
+    rotation along the geodesic R(s) = R₀ exp(s φ), φ = log₃(R₀ᵀ R₁); the goal twist is
+    [ṡ Δp; ṡ R₀ φ] and its derivative [s̈ Δp; s̈ R₀ φ] (world axes; φ commutes with
+    exp(s φ)). Constant ``goal`` afterwards.
+    """
+
+    def __init__(self, start: pin.SE3, goal: pin.SE3, duration: float, t_start: float = 0.0) -> None:
+        if not duration > 0.0:
+            raise ConfigError(f"trajectory duration must be positive, got {duration} s")
+        self.start, self.goal = pin.SE3(start), pin.SE3(goal)
+        self.duration, self.t_start = float(duration), float(t_start)
+        self._delta = goal.translation - start.translation
+        self._axis = pin.log3(start.rotation.T @ goal.rotation)
+        self._world_axis = start.rotation @ self._axis
+
+    def __call__(self, t: float) -> TrajectoryPoint:
+        s = min(max((t - self.t_start) / self.duration, 0.0), 1.0)
+        shape = 10 * s**3 - 15 * s**4 + 6 * s**5
+        rate = (30 * s**2 - 60 * s**3 + 30 * s**4) / self.duration
+        curvature = (60 * s - 180 * s**2 + 120 * s**3) / self.duration**2
+        pose = pin.SE3(self.start.rotation @ pin.exp3(shape * self._axis),
+                       self.start.translation + shape * self._delta)
+        velocity = np.concatenate([rate * self._delta, rate * self._world_axis])
+        acceleration = np.concatenate([curvature * self._delta, curvature * self._world_axis])
+        return TrajectoryPoint(pose, velocity, acceleration)
+
+
 class SampledTrajectory:
     """Positions sampled at ``times`` [s], interpolated linearly, held outside the samples.
 
