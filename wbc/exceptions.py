@@ -43,6 +43,14 @@ class ConfigError(WbcError, ValueError):
     """An invalid experiment configuration."""
 
 
+class MissingDataError(ConfigError):
+    """A dataset a reader needs is absent from a log (e.g. a plot of a quantity not recorded)."""
+
+    def __init__(self, message: str, dataset: str) -> None:
+        super().__init__(message)
+        self.dataset = dataset
+
+
 class UnsupportedPairError(ConfigError):
     """Two shapes for which no distance (collision) function exists."""
 
