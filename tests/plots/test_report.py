@@ -1,0 +1,55 @@
+"""make_plots: every kind as a PNG of its size with ink, what a log lacks, unknown kinds."""
+
+from __future__ import annotations
+
+import gc
+
+import pytest
+from matplotlib.figure import Figure
+
+from tests.plots.conftest import ink_fraction, png_pixels
+from wbc.exceptions import ConfigError, MissingDataError, UnknownNameError
+from wbc.plots import DPI, FIGURE_SIZE, PLOTS, com_zmp, make_plots, torques
+
+SIZES = {"torques": torques.SIZE, "com_zmp": com_zmp.SIZE}
+#: Runner groups absent from a log of the simulator alone.
+RUNNER_GROUPS = ("control", "com", "zmp", "support_polygon", "events", "scene")
+
+
+def test_every_kind_is_a_png_of_its_size_with_ink(standing_log, tmp_path):
+    paths = make_plots(standing_log, tmp_path / "plots")
+    assert paths == [tmp_path / "plots" / f"{kind}.png" for kind in PLOTS]
+    for kind, path in zip(PLOTS, paths):
+        width, height = SIZES.get(kind, FIGURE_SIZE)
+        pixels = png_pixels(path)
+        assert pixels.shape[:2] == (round(height * DPI), round(width * DPI)), kind
+        assert ink_fraction(pixels) > 0.03, kind  # axes, ticks, lines and legend: not blank
+    gc.collect()
+    assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]  # none left open
+
+
+def test_kinds_asked_for_are_the_only_ones_drawn(standing_log, tmp_path):
+    assert make_plots(standing_log, tmp_path, ["weights", "torques", "weights"]) == [
+        tmp_path / "weights.png", tmp_path / "torques.png"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["torques.png", "weights.png"]
+
+
+def test_a_simulator_log_gives_the_kinds_it_has_data_for(edited_log, tmp_path):
+    def strip(file):
+        for group in RUNNER_GROUPS:
+            del file[group]
+
+    log = edited_log(strip)
+    assert [p.name for p in make_plots(log, tmp_path)] == ["contact_forces.png", "distances.png"]
+    with pytest.raises(MissingDataError, match=r"plot 'com_zmp'.*'/com'") as error:
+        make_plots(log, tmp_path, ["com_zmp"])
+    assert isinstance(error.value, ConfigError) and error.value.dataset == "/com"
+    with pytest.raises(ConfigError, match=r"plot 'torques'.*'/control/tau'"):
+        make_plots(log, tmp_path, ["torques"])
+
+
+def test_unknown_kind_lists_the_kinds(standing_log, tmp_path):
+    with pytest.raises(UnknownNameError, match="did you mean 'torques'") as error:
+        make_plots(standing_log, tmp_path, ["torque"])
+    assert error.value.valid == sorted(PLOTS)
+    assert not list(tmp_path.iterdir())  # nothing drawn before the name was checked
