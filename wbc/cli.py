@@ -6,6 +6,7 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 # Pinocchio's OpenMP threads make one small control step 30× slower on 2 cores.
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -25,6 +26,116 @@ def _info(args: argparse.Namespace) -> int:
     return 0
 
 
+def bundled_configs() -> dict[str, Path]:
+    """{name: path} of the experiment files shipped with the package."""
+    from wbc.model.resources import data_dir
+
+    return {path.stem: path for path in sorted(data_dir("configs").glob("*.yaml"))}
+
+
+def resolve_config(name: str) -> Path:
+    """A config path, or the name of a bundled config (``walking`` or ``walking.yaml``)."""
+    from wbc.exceptions import ConfigError
+
+    path = Path(name)
+    if path.is_file():
+        return path
+    bundled = bundled_configs()
+    stem = path.stem if path.suffix in (".yaml", ".yml") else path.name
+    if stem in bundled and path.parent == Path("."):
+        return bundled[stem]
+    raise ConfigError(f"no experiment file {name!r} (bundled: {', '.join(bundled)})")
+
+
+def _overrides(args: argparse.Namespace) -> dict:
+    import yaml
+
+    from wbc.exceptions import ConfigError
+
+    overrides = {}
+    for item in args.set or ():
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"--set expects KEY=VALUE, got {item!r}")
+        overrides[key] = yaml.safe_load(value)
+    if getattr(args, "duration", None) is not None:
+        overrides["duration"] = args.duration
+    if getattr(args, "backend", None) is not None:
+        overrides["controller.backend"] = args.backend
+    return overrides
+
+
+def _progress_bar(width: int = 40):
+    state = {"last": -1}
+
+    def show(step: int, steps: int) -> None:
+        filled = step * width // steps
+        if filled != state["last"] or step == steps:
+            state["last"] = filled
+            bar = "█" * filled + "·" * (width - filled)
+            sys.stderr.write(f"\r  [{bar}] {100 * step // steps:3d} %")
+            if step == steps:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
+    return show
+
+
+def _run(args: argparse.Namespace) -> int:
+    from wbc.scenarios import Experiment
+
+    path = resolve_config(args.config)
+    experiment = Experiment.from_file(path, _overrides(args))
+    config = experiment.config
+    out = Path(args.out) if args.out else Path("runs") / config.name
+    observers = []
+    if args.view:
+        from wbc.viz import LiveViewer
+
+        observers.append(LiveViewer.for_experiment(experiment, port=args.port))
+    if not args.quiet:
+        print(f"{config.name}: {config.description}".rstrip(": "))
+        print(f"  {config.duration:g} s at dt = {config.dt:g} s, {config.controller.strategy} "
+              f"{config.controller.formalism} LQP on {config.controller.backend}; output {out}/")
+    result = experiment.run(out, progress=None if args.quiet else _progress_bar(),
+                            observers=observers, plots=not args.no_plots)
+    if not args.quiet:
+        metrics = result.metrics
+        print(f"  {metrics['steps']} steps, {metrics['qp_failures']} failed QPs, control step "
+              f"{1e6 * metrics['control_step_median']:.0f} µs median, "
+              f"{metrics['real_time_factor']:.1f}× real time")
+        for name, check in result.checks.items():
+            bounds = " ".join(f"{k} {check[k]:g}" for k in ("min", "max") if check[k] is not None)
+            verdict = "ok  " if check["passed"] else "FAIL"
+            value = check["value"]
+            shown = f"{value:.4g}" if isinstance(value, int | float) else str(value)
+            print(f"  {verdict} {name} = {shown} ({bounds})")
+        if result.error:
+            print(f"  error: {result.error}")
+        print(f"  {'passed' if result.passed else 'FAILED'}: {out / 'metrics.json'}")
+    return 0 if result.passed else 1
+
+
+def _list(args: argparse.Namespace) -> int:
+    from wbc.config import load_config
+
+    for name, path in bundled_configs().items():
+        description = load_config(path).description
+        print(f"{name:28s} {description}")
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from wbc.config import load_config
+    from wbc.scenarios import build_model, check_names
+
+    for name in args.configs:
+        path = resolve_config(name)
+        config = load_config(path)
+        check_names(config, build_model(config, path.parent), str(path))
+        print(f"ok: {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from wbc import __version__
 
@@ -34,6 +145,26 @@ def build_parser() -> argparse.ArgumentParser:
     info = commands.add_parser("info", help="load a robot model and print its summary")
     info.add_argument("urdf", nargs="?", help="URDF file (default: the bundled iCub, soles on z = 0)")
     info.set_defaults(handler=_info)
+
+    run = commands.add_parser("run", help="run an experiment file and write its log, metrics, plots")
+    run.add_argument("config", help="experiment file, or the name of a bundled one (wbc list)")
+    run.add_argument("--duration", type=float, help="simulated time [s] (overrides the file's)")
+    run.add_argument("--backend", help="QP backend (overrides controller.backend)")
+    run.add_argument("--out", help="output folder (default: runs/<experiment name>)")
+    run.add_argument("--set", action="append", metavar="KEY=VALUE",
+                     help="override a key of the file, e.g. --set controller.formalism=action")
+    run.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    run.add_argument("--view", action="store_true", help="show the run live in a 3D web view")
+    run.add_argument("--port", type=int, default=8080, help="port of the 3D web view")
+    run.set_defaults(handler=_run)
+
+    listing = commands.add_parser("list", help="list the bundled experiment files")
+    listing.set_defaults(handler=_list)
+
+    check = commands.add_parser("check", help="validate experiment files without running them")
+    check.add_argument("configs", nargs="+", help="experiment files or bundled names")
+    check.set_defaults(handler=_check)
     return parser
 
 

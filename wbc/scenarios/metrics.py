@@ -168,7 +168,7 @@ class SwingingMetrics:
         t = run.world.t
         if self.task is None or t <= self.settle or run.measurements.support is None:
             return
-        reference = self.task.reference.window(t, 1, run.config.dt)[0]
+        reference = self.task.reference.window(t - run.config.dt, 1, run.config.dt)[0]  # at t
         self.errors.append(run.measurements.zmp[:2] - reference)
         self.lateral.append(float(run.measurements.com[1]))
 

@@ -46,7 +46,8 @@ def _com_goal(task, run: Experiment):
         goal = np.full(3, np.nan)
         if isinstance(task, ZMPPreviewTask):
             if task.reference is not None:
-                goal[:2] = task.reference.window(run.world.t, 1, run.config.dt)[0]
+                dt = run.config.dt  # the window starts one period after its time
+                goal[:2] = task.reference.window(run.world.t - dt, 1, dt)[0]
             goal[2] = 0.0
             return goal
         if task.trajectory is not None:
