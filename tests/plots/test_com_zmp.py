@@ -77,13 +77,14 @@ def test_axes_carry_com_zmp_and_supports(standing_log):
     assert timeline.size == com.shape[0]
 
 
-def test_footsteps_are_drawn_as_turned_soles(edited_log):
+@pytest.mark.parametrize("feet_on", ["walking/footsteps", "walking"])
+def test_footsteps_are_drawn_as_turned_soles(edited_log, feet_on):
     steps = np.array([[0.02, -0.07, np.pi, 0.5], [-0.06, 0.07, np.pi - 0.3, 1.0],
                       [-0.14, -0.07, np.pi - 0.6, 1.5]])
 
     def add_footsteps(file):
         file.create_dataset("walking/footsteps", data=steps)
-        file["walking/footsteps"].attrs["feet"] = json.dumps(["left", "right", "left"])
+        file[feet_on].attrs["feet"] = json.dumps(["left", "right", "left"])
 
     with RunLog(edited_log(add_footsteps)) as log:
         plane = com_zmp_figure(log).axes[0]

@@ -76,11 +76,16 @@ def com_goals(log: RunLog) -> dict[str, np.ndarray]:
 
 
 def footsteps(log: RunLog) -> list[tuple[str, np.ndarray]]:
-    """[(foot, (x, y, yaw, touch-down time))] of ``/walking/footsteps`` ([] if not walking)."""
+    """[(foot, (x, y, yaw, touch-down time))] of ``/walking/footsteps`` ([] if not walking).
+
+    The feet (JSON list of ``"left"``/``"right"``) are the attribute ``feet`` of the dataset
+    or of the ``/walking`` group.
+    """
     if not log.has("/walking/footsteps"):
         return []
     steps = log.series("/walking/footsteps")
-    feet = json.loads(log.attrs("/walking/footsteps").get("feet", "[]")) or [""] * len(steps)
+    feet = log.attrs("/walking/footsteps").get("feet") or log.attrs("/walking").get("feet")
+    feet = json.loads(feet) if feet else [""] * len(steps)
     return list(zip(feet, steps))
 
 
