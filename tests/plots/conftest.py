@@ -162,6 +162,25 @@ def ink_fraction(pixels: np.ndarray) -> float:
     return float(np.mean(np.any(pixels[..., :3] < 0.9, axis=-1)))
 
 
+def colour_fraction(pixels: np.ndarray) -> float:
+    """Fraction of coloured pixels (channels differ by > 0.25): data lines, not black text.
+
+    An axes with its frame, ticks, labels and title but no data has none (measured: 0 of
+    576 000 pixels); the sparsest plot here, one flat line, has 0.28 %.
+    """
+    rgb = pixels[..., :3]
+    return float(np.mean(rgb.max(axis=-1) - rgb.min(axis=-1) > 0.25))
+
+
+def assert_drawn(path: Path, size: tuple[float, float], dpi: int) -> None:
+    """``path``: a PNG of ``size`` [in] at ``dpi``, ink > 1 %, coloured data > 0.1 %."""
+    pixels = png_pixels(path)
+    width, height = size
+    assert pixels.shape[:2] == (round(height * dpi), round(width * dpi)), path.name
+    assert ink_fraction(pixels) > 0.01, f"{path.name} is blank"
+    assert colour_fraction(pixels) > 1e-3, f"{path.name} shows no data line"
+
+
 @pytest.fixture(scope="session")
 def standing_log(tmp_path_factory) -> Path:
     """The run log of :func:`simulate_standing_log` (shared, read-only)."""

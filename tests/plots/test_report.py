@@ -7,7 +7,7 @@ import gc
 import pytest
 from matplotlib.figure import Figure
 
-from tests.plots.conftest import ink_fraction, png_pixels
+from tests.plots.conftest import assert_drawn
 from wbc.exceptions import ConfigError, MissingDataError, UnknownNameError
 from wbc.plots import DPI, FIGURE_SIZE, PLOTS, com_zmp, make_plots, torques
 
@@ -20,10 +20,7 @@ def test_every_kind_is_a_png_of_its_size_with_ink(standing_log, tmp_path):
     paths = make_plots(standing_log, tmp_path / "plots")
     assert paths == [tmp_path / "plots" / f"{kind}.png" for kind in PLOTS]
     for kind, path in zip(PLOTS, paths):
-        width, height = SIZES.get(kind, FIGURE_SIZE)
-        pixels = png_pixels(path)
-        assert pixels.shape[:2] == (round(height * DPI), round(width * DPI)), kind
-        assert ink_fraction(pixels) > 0.03, kind  # axes, ticks, lines and legend: not blank
+        assert_drawn(path, SIZES.get(kind, FIGURE_SIZE), DPI)
     gc.collect()
     assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]  # none left open
 

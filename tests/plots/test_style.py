@@ -6,7 +6,7 @@ import gc
 
 import numpy as np
 
-from tests.plots.conftest import ink_fraction, png_pixels
+from tests.plots.conftest import colour_fraction, ink_fraction, png_pixels
 from wbc.plots import DPI, FIGURE_SIZE, RunLog
 from wbc.plots.style import failed_intervals, new_figure, save_figure, step_values
 
@@ -35,7 +35,20 @@ def test_saved_figure_is_a_png_of_the_nominal_size_and_is_freed(standing_log, tm
     pixels = png_pixels(path)
     assert pixels.shape[:2] == (round(FIGURE_SIZE[1] * DPI), round(FIGURE_SIZE[0] * DPI))
     assert 0.002 < ink_fraction(pixels) < 0.5
+    assert colour_fraction(pixels) > 1e-3  # the blue line
     del figure
     gc.collect()
     from matplotlib.figure import Figure
     assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]
+
+
+def test_an_axes_without_data_is_not_taken_for_a_plot(standing_log, tmp_path):
+    with RunLog(standing_log) as log:
+        figure = new_figure(log, "nothing")
+        ax = figure.subplots()
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("torque [N·m]")
+        path = save_figure(figure, tmp_path / "empty.png")
+    pixels = png_pixels(path)
+    assert ink_fraction(pixels) > 0.01  # frame, ticks and labels are ink ...
+    assert colour_fraction(pixels) == 0.0  # ... but no data line
