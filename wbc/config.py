@@ -260,7 +260,10 @@ class Controller(Section):
 
 
 class WeightRamp(Section):
-    """A weight moving from ``start_value`` to ``value`` over [``at``, ``at + duration``] (Eq. 2.50)."""
+    """A weight moving from ``start_value`` to ``value`` over [``at``, ``at + duration``] (Eq. 2.50).
+
+    The logarithmic law has no zero: a zero end of a transition stands for ω = 1e-9.
+    """
 
     start_value: NonNegative
     value: NonNegative
@@ -476,7 +479,10 @@ Trigger = _keyed_union(TimeTrigger, FlagTrigger, SupportTrigger, TaskErrorTrigge
 
 
 class WeightAction(Section):
-    """Move task ``weight``'s ω to ``value`` over ``duration`` (Eq. 2.50; 0 = at once)."""
+    """Move task ``weight``'s ω to ``value`` over ``duration`` (Eq. 2.50; 0 = at once).
+
+    A transition from or to a zero weight starts or ends at ω = 1e-9 (the law has no zero).
+    """
 
     weight: Name
     value: NonNegative

@@ -49,10 +49,22 @@ from wbc.tasks import (
 from wbc.tasks.walking_pattern import yaw_of
 
 
+#: Stand-in for a zero weight at the end of a transition: the logarithmic law of Eq. 2.50
+#: has no zero, and ω² = 1e-18 is nothing against the weights of tasks (1e-4 … 1).
+TRANSITION_ZERO = 1e-9
+
+
+def weight_transition(start_value: float, value: float, at: float, duration: float) -> WeightSchedule:
+    """ω from ``start_value`` to ``value`` over [at, at + duration] (Eq. 2.50); a zero end is
+    :data:`TRANSITION_ZERO`."""
+    return WeightSchedule.transition(max(start_value, TRANSITION_ZERO), max(value, TRANSITION_ZERO),
+                                     at, duration)
+
+
 def weight_of(weight: float | WeightRamp) -> float | WeightSchedule:
     """A constant ω, or the logarithmic transition of Eq. 2.50."""
     if isinstance(weight, WeightRamp):
-        return WeightSchedule.transition(weight.start_value, weight.value, weight.at, weight.duration)
+        return weight_transition(weight.start_value, weight.value, weight.at, weight.duration)
     return float(weight)
 
 

@@ -36,7 +36,7 @@ from wbc.config import (
 from wbc.lqp import LQPController
 from wbc.model import RobotModel
 from wbc.model.support import SupportPolygon
-from wbc.scenarios.control import set_task_goal, walk_target
+from wbc.scenarios.control import set_task_goal, walk_target, weight_transition
 from wbc.scenarios.scene import Scene
 from wbc.tasks import AccelerationTask, Walking
 
@@ -140,7 +140,7 @@ class EventEngine:
         if isinstance(action, WeightAction):
             task = controller.task(action.weight)
             if action.duration > 0.0:
-                task.schedule_weight(action.value, t, action.duration)
+                task.weight = weight_transition(task.weight_at(t), action.value, t, action.duration)
             else:
                 task.weight = action.value
             return f"weight {action.weight} → {action.value:g} in {action.duration:g} s"

@@ -36,7 +36,7 @@ METRIC_NAMES: dict[str, tuple[str, ...]] = {
                  "lipm_com_swing", "com_height"),
     "walking": ("goal_error", "heading_error", "pelvis_drop", "stance_slide", "apexes",
                 "apex_error", "footsteps", "qp_torque_ratio", "pitch_rms", "pitch_range",
-                "switch_torque_jump", "other_torque_jump"),
+                "switch_torque_jump", "other_torque_jump", "walk_start", "walk_goal"),
 }
 
 
@@ -210,6 +210,9 @@ class WalkingMetrics:
         model = run.model
         self.root_z0 = float(run.q0[2])
         self.chest0 = model.frame_placement(self.upper_body).rotation.copy()
+        poses = self.walking.sole_poses()
+        self.start = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
+        self.start_heading = _mean_heading(poses.values())
         self.stance_origin: dict[str, np.ndarray] = {}
         self.apex = dict.fromkeys(self.walking.soles, 0.0)
         self.apexes: list[float] = []
@@ -270,6 +273,8 @@ class WalkingMetrics:
             "pitch_range": float(np.ptp(pitch)),
             "switch_torque_jump": self.switch_jump,
             "other_torque_jump": self.other_jump,
+            "walk_start": [*self.start.tolist(), self.start_heading],
+            "walk_goal": [*np.asarray(goal).tolist(), float(heading)],
         }
 
 

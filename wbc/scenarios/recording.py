@@ -3,7 +3,8 @@
 Adds channels to the simulator's :class:`~wbc.sim.Hdf5Logger` (layout ``wbc.run/1``):
 
     /control/tau (T, na), /control/success (T,), /control/{update,build,solve}_time (T,)
-    /control/tasks/<task>/{weight, active, error} (T,), goal (T, 7) frame / (T, 3) CoM
+    /control/tasks/<task>/{weight, active} (T,) of the control step, error (T,) ‖ε‖ of the
+        row's state to the goal at the row's time, goal (T, 7) frame / (T, 3) CoM
     /control/contacts/<name>/closed (T,), force (T, 3) (point contacts, world axes)
     /com (T, 3), /zmp (T, 3) (NaN when no floor contact pushes), /support_polygon (T, K, 2)
     /walking/footsteps (N, 4): x, y, yaw, touch-down time; /events attrs log (JSON)
@@ -73,10 +74,15 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
     logger.add_channel("control/success", control("success", False), dtype=bool)
     for part in ("update_time", "build_time", "solve_time"):
         logger.add_channel(f"control/{part}", control(part, 0.0))
+    def step_weight(task) -> float:
+        """ω used by the last control step (0 if inactive; row 0: the initial weight)."""
+        current = solution()
+        t = current.t if current is not None else run.world.t
+        return task.weight_at(t) if task.active else 0.0
+
     for task in controller.tasks.values():
         key = f"control/tasks/{task.name}"
-        logger.add_channel(f"{key}/weight",
-                           lambda task=task: task.weight_at(run.world.t) if task.active else 0.0)
+        logger.add_channel(f"{key}/weight", lambda task=task: step_weight(task))
         logger.add_channel(f"{key}/active", lambda task=task: task.active, dtype=bool)
         logger.add_channel(f"{key}/error", lambda task=task: task_error(task, model, run.world.t))
         attrs = {"type": type(task).__name__, "level": task.level,
