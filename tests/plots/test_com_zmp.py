@@ -93,7 +93,9 @@ def test_footsteps_are_drawn_as_turned_soles(edited_log, feet_on):
     for patch, (x, y, yaw, _) in zip(soles, steps):
         np.testing.assert_allclose(patch.get_xy()[:4], sole_outline(x, y, yaw), atol=1e-12)
     labels = plane.get_legend_handles_labels()[1]
-    assert labels.count("left footsteps") == 1 and labels.count("right footsteps") == 1
+    assert labels.count("left footsteps (touch-down time)") == 1
+    assert labels.count("right footsteps (touch-down time)") == 1
+    assert [text.get_text() for text in plane.texts] == ["0.50 s", "1.00 s", "1.50 s"]
 
 
 def test_missing_com_names_the_dataset_and_missing_zmp_is_said(edited_log):

@@ -38,6 +38,7 @@ def test_lines_carry_each_joints_torque(standing_log):
         assert line.get_linestyle() == ("--" if line.get_label().startswith("r_") else "-")
     assert np.abs(tau[1:]).max() > 0.1  # standing needs torque: the lines are not flat zeros
     assert axes[-1].get_xlabel() == "time [s]" and "[N·m]" in axes[0].get_ylabel()
+    assert all(ax.get_xlim() == (timeline[0], timeline[-1]) for ax in axes)  # shared, no margin
     assert figure._suptitle.get_text() == "standing: input torque vector"
     assert not any(ax.patches for ax in axes)  # every QP of the run succeeded: nothing shaded
 

@@ -99,11 +99,14 @@ def _floor_plane(ax, log: RunLog, timeline, com, zmp, support_polygon) -> None:
         ax.add_patch(Polygon(vertices, closed=True, fill=False, lw=1.0,
                              edgecolor=str(round(shade, 3)), label=label))
     drawn = set()
-    for foot, (x, y, yaw, _) in footsteps(log):
-        label = None if foot in drawn else f"{foot or 'planned'} footsteps"
+    for foot, (x, y, yaw, touch_down) in footsteps(log):
+        label = None if foot in drawn else f"{foot or 'planned'} footsteps (touch-down time)"
         drawn.add(foot)
+        colour = FOOT_COLOURS.get(foot, "C4")
         ax.add_patch(Polygon(sole_outline(x, y, yaw), closed=True, fill=False, lw=1.0, ls="--",
-                             edgecolor=FOOT_COLOURS.get(foot, "C4"), label=label))
+                             edgecolor=colour, label=label))
+        ax.annotate(f"{touch_down:.2f} s", (x, y), fontsize=6, color=colour, ha="center",
+                    va="center")
     ax.plot(com[:, 0], com[:, 1], color=COM_COLOUR, lw=1.5, label="CoM (ground projection)")
     ax.plot(com[0, 0], com[0, 1], "o", color=COM_COLOUR, ms=4, label="CoM at start")
     if zmp is not None:
@@ -133,7 +136,8 @@ def _over_time(ax, axis: int, timeline, com, zmp, support_polygon, goals) -> Non
         ax.plot(timeline, goal[:, axis], ls=":", lw=1.2, label=f"CoM goal ({task})")
     ax.set_ylabel(f"{name} [m]")
     ax.grid(alpha=0.3)
-    small_legend(ax, loc="best")
+    if axis == 0:  # the same lines on both axes: one legend
+        small_legend(ax, loc="best")
 
 
 def com_zmp_figure(log: RunLog) -> Figure:

@@ -92,6 +92,7 @@ def torques_figure(log: RunLog) -> Figure:
         small_legend(ax, ncol=2 if len(ax.get_lines()) > 4 else 1, loc="upper left",
                      bbox_to_anchor=(1.005, 1.0), borderaxespad=0.0)
     axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlim(timeline[0], timeline[-1])
     note_missing(figure, missing)
     return figure
 
