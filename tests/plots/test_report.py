@@ -29,6 +29,8 @@ def test_kinds_asked_for_are_the_only_ones_drawn(standing_log, tmp_path):
     assert make_plots(standing_log, tmp_path, ["weights", "torques", "weights"]) == [
         tmp_path / "weights.png", tmp_path / "torques.png"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["torques.png", "weights.png"]
+    one = tmp_path / "one"
+    assert make_plots(standing_log, one, "weights") == [one / "weights.png"]  # a single kind
 
 
 def test_a_simulator_log_gives_the_kinds_it_has_data_for(edited_log, tmp_path):

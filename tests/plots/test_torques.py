@@ -71,3 +71,9 @@ def test_missing_torques_name_the_dataset(edited_log):
     with RunLog(edited_log(lambda file: file.__delitem__("control/tau"))) as log:
         with pytest.raises(MissingDataError, match="/control/tau"):
             torques_figure(log)
+
+
+def test_missing_joint_names_are_said(edited_log):
+    with RunLog(edited_log(lambda file: file.attrs.__delitem__("actuated_joint_names"))) as log:
+        with pytest.raises(MissingDataError, match="actuated_joint_names"):
+            torques_figure(log)

@@ -34,7 +34,7 @@ def make_plots(log: str | Path, out_dir: Path, kinds: Sequence[str] | None = Non
     Args:
         log: the run log (``log.h5``).
         out_dir: folder of the PNG files (created if needed).
-        kinds: keys of :data:`PLOTS`; None: every kind whose data the log has.
+        kinds: keys of :data:`PLOTS` (or one key); None: every kind whose data the log has.
 
     Raises:
         UnknownNameError: a kind that is not in :data:`PLOTS`.

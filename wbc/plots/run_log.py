@@ -113,7 +113,7 @@ class RunLog:
         if names is None:
             raise MissingDataError(
                 f"run log {self.path.name!r} has no root attribute 'actuated_joint_names'",
-                "/.actuated_joint_names")
+                "attribute actuated_joint_names of /")
         return tuple(json.loads(names))
 
     @property
