@@ -3,8 +3,8 @@
 The world is the standing iCub of ``tests/lqp/conftest.py`` (eight soft-finger foot
 contacts on the floor, LQP torque control) plus a fixed sphere in front of the left hand
 and a hand–sphere contact pair (a non-floor distance, as in thesis Fig. 3.13). The
-controller has four tasks whose weights span 1e-4 … 1: a posture, a spine, a hand reach
-towards the sphere, and a CoM task whose weight rises from 1e-4 to 1 over 0.1 s (Eq. 2.50),
+controller has four tasks whose weights span 1e-5 … 0.3: a posture, a spine, a hand reach
+towards the sphere, and a CoM task whose weight rises from 1e-5 to 0.1 over 0.1 s (Eq. 2.50),
 announced by an event. The simulator's ``Hdf5Logger`` records the run; the groups the
 experiment runner adds (``/control``, ``/com``, ``/zmp``, ``/support_polygon``, ``/events``,
 ``/scene``) are recorded through its channels, datasets and attributes, row by row with
@@ -32,7 +32,7 @@ DURATION = 0.3
 OBSTACLE_RADIUS = 0.04
 OBSTACLE_AHEAD = 0.12
 COM_RAMP = (0.1, 0.1)  # start, duration [s] of the CoM weight's rise
-TASK_WEIGHTS = {"posture": 1e-2, "spine": 1e-1, "reach": 0.3, "com": (1e-4, 1.0)}
+TASK_WEIGHTS = {"posture": 1e-2, "spine": 0.05, "reach": 0.3, "com": (1e-5, 0.1)}
 
 
 def _palm_position() -> np.ndarray:
@@ -137,7 +137,7 @@ def simulate_standing_log(path: Path) -> Path:
                         config=json.dumps({"duration": DURATION, "dt": DT}))
     start, duration = COM_RAMP
     events = [{"t": start, "event": "balance",
-               "actions": [f"com weight 1e-4 → 1 in {duration} s"]}]
+               "actions": [f"com weight 1e-5 → 0.1 in {duration} s"]}]
     logger.group_attrs["events"] = {"log": json.dumps(events)}
     logger.group_attrs["scene/floor"] = {"height": 0.0, "rgba": np.array([0.8, 0.8, 0.8, 1.0])}
     logger.group_attrs["scene/objects/obstacle"] = dict(

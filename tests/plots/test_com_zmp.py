@@ -10,6 +10,7 @@ import pytest
 
 from wbc.exceptions import MissingDataError
 from wbc.model.icub import FOOT_CONTACTS
+from wbc.model.support import SupportPolygon
 from wbc.plots import RunLog, com_zmp_figure, sole_outline
 from wbc.plots.com_zmp import SOLE_LENGTH, SOLE_WIDTH, polygon_rows, support_extent
 
@@ -71,9 +72,11 @@ def test_axes_carry_com_zmp_and_supports(standing_log):
         np.testing.assert_array_equal(series["ZMP"].get_ydata()[1:], zmp[1:, axis])
         assert ax.get_ylabel() == f"{'xy'[axis]} [m]"
     assert along_y.get_xlabel() == "time [s]"
-    # the measured ZMP of a robot that stands stays in its support polygon (no tipping)
-    low, high = support_extent(polygons, 0)
-    assert np.all((zmp[1:, 0] >= low[1:] - 1e-9) & (zmp[1:, 0] <= high[1:] + 1e-9))
+    # the measured ZMP of a robot that stands stays inside its support polygon: it does not
+    # tip (measured: 12 mm from the front edge at the closest, when the CoM task takes over)
+    margins = [SupportPolygon(polygon[np.isfinite(polygon[:, 0])]).signed_distance(point[:2])
+               for polygon, point in zip(polygons[1:], zmp[1:])]
+    assert min(margins) > 5e-3
     assert timeline.size == com.shape[0]
 
 

@@ -30,7 +30,7 @@ def test_groups_sum_the_vertical_forces(standing_log):
     # the feet carry the robot: Σ f_z = m (g + z̈_CoM) ≈ m g while standing (z̈_CoM small)
     weight = RobotModel.icub().total_mass * 9.81
     carried = groups["lf"][1][1:] + groups["rf"][1][1:]
-    np.testing.assert_allclose(carried, weight, rtol=5e-3)  # measured: 0.13 %
+    np.testing.assert_allclose(carried, weight, rtol=5e-3)  # measured: 0.14 %
     np.testing.assert_array_equal(groups["hand_obstacle"][1], 0.0)  # 5-8 cm away: no force
 
 
