@@ -297,7 +297,8 @@ class JointTaskConfig(ServoTask):
 
 
 class FrameTarget(Section):
-    """A frame goal: world ``position``/``rpy``, or offsets from the initial pose if ``relative``.
+    """A frame goal: world ``position``/``rpy``, or offsets from the current pose if ``relative``,
+    or offsets (world axes) from the pose of another ``frame`` (a handle to reach).
 
     ``duration``: reach it along a minimum-jerk path (default: a set-point).
     """
@@ -305,6 +306,7 @@ class FrameTarget(Section):
     position: Vec3 | None = None
     rpy: Vec3 | None = None
     relative: bool = False
+    frame: Name | None = None
     duration: Positive | None = None
 
 
@@ -551,7 +553,6 @@ class Event(Section):
 
 
 PLOT_KINDS = ("torques", "weights", "com_zmp", "contact_forces", "distances")
-METRIC_SETS = ("standing", "swinging", "walking")
 
 
 class Bound(Section):
@@ -560,12 +561,13 @@ class Bound(Section):
 
 
 class Outputs(Section):
-    """What a run writes: the HDF5 log (with ``frames``' poses), plots, metric sets."""
+    """What a run writes: the HDF5 log (with ``frames``' poses), plots, and the metric sets
+    of :mod:`wbc.scenarios.metric_sets` measured besides ``base``."""
 
     log: bool = True
     frames: list[Name] = []
     plots: list[Literal["torques", "weights", "com_zmp", "contact_forces", "distances"]] | None = None
-    metrics: list[Literal["standing", "swinging", "walking"]] = []
+    metrics: list[Name] = []
 
 
 class ExperimentConfig(Section):

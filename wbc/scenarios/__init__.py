@@ -8,12 +8,13 @@ it with its events and writes the log, ``metrics.json`` and the plots.
 from wbc.scenarios.events import EventEngine, FiredEvent
 from wbc.scenarios.experiment import Experiment, RunResult, run_experiment
 from wbc.scenarios.measurements import Measurements
-from wbc.scenarios.metrics import METRIC_NAMES, check_expectations
+from wbc.scenarios.metric_sets import REGISTRY as METRIC_SETS
+from wbc.scenarios.metric_sets import check_expectations, metric_names
 from wbc.scenarios.names import check_names
 from wbc.scenarios.scene import Scene, build_model, build_world, initial_configuration
 
 __all__ = [
-    "METRIC_NAMES",
+    "METRIC_SETS",
     "EventEngine",
     "Experiment",
     "FiredEvent",
@@ -25,5 +26,6 @@ __all__ = [
     "check_expectations",
     "check_names",
     "initial_configuration",
+    "metric_names",
     "run_experiment",
 ]

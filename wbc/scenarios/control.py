@@ -77,16 +77,19 @@ def _gain(value):
     return None if value is None else (np.array(value) if isinstance(value, list) else value)
 
 
-def frame_goal(target: FrameTarget, current: pin.SE3) -> pin.SE3:
-    """The goal pose of a frame target, from the frame's ``current`` pose."""
-    rotation = current.rotation.copy()
-    position = current.translation.copy()
+def frame_goal(target: FrameTarget, current: pin.SE3, reference: pin.SE3 | None = None) -> pin.SE3:
+    """The goal pose of a frame target, from the frame's ``current`` pose, or offsets from
+    ``reference`` (the pose of ``target.frame``)."""
+    base = reference if reference is not None else current
+    relative = target.relative or reference is not None
+    rotation = base.rotation.copy()
+    position = base.translation.copy()
     if target.rpy is not None:
         turn = pin.rpy.rpyToMatrix(*target.rpy)
-        rotation = turn @ rotation if target.relative else turn
+        rotation = turn @ rotation if relative else turn
     if target.position is not None:
         offset = np.array(target.position, dtype=float)
-        position = position + offset if target.relative else offset
+        position = position + offset if relative else offset
     return pin.SE3(rotation, position)
 
 
@@ -114,7 +117,8 @@ def set_task_goal(task: Task, target, model: RobotModel, t: float, posture: dict
     if isinstance(task, FrameTask):
         target = FrameTarget.model_validate(target) if isinstance(target, dict) else target
         current = model.frame_placement(task.frame)
-        goal = frame_goal(target, current)
+        reference = model.frame_placement(target.frame) if target.frame else None
+        goal = frame_goal(target, current, reference)
         if target.duration:
             task.set_trajectory(MinimumJerkPose(current, goal, target.duration, t))
         else:

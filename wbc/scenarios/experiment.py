@@ -25,7 +25,7 @@ from wbc.lqp import BehaviourController
 from wbc.scenarios.control import build_controller, build_walking
 from wbc.scenarios.events import EventEngine
 from wbc.scenarios.measurements import Measurements
-from wbc.scenarios.metrics import METRIC_SETS, BaseMetrics, check_expectations
+from wbc.scenarios.metric_sets import REGISTRY, check_expectations
 from wbc.scenarios.names import check_names
 from wbc.scenarios.recording import add_run_channels, add_run_summary
 from wbc.scenarios.scene import FLOOR, build_model, build_world, initial_configuration
@@ -131,7 +131,7 @@ class Experiment:
             logger = Hdf5Logger(out / "log.h5", frames=config.outputs.frames)
             add_run_channels(logger, self)
         self.measurements.update()
-        metric_sets = [BaseMetrics(self)] + [METRIC_SETS[n](self) for n in config.outputs.metrics]
+        metric_sets = [REGISTRY[n](self) for n in ("base", *config.outputs.metrics)]
         if logger is not None:
             logger.init(world, timeline)
         for observer in observers:

@@ -34,7 +34,7 @@ from wbc.config import (
 )
 from wbc.exceptions import ConfigError
 from wbc.model import RobotModel
-from wbc.scenarios.metrics import METRIC_NAMES
+from wbc.scenarios.metric_sets import metric_names
 from wbc.solvers import available_backends
 
 WORLD = "universe"
@@ -88,7 +88,9 @@ class _Checker:
         self._walking()
         self._events()
         self.need("outputs.frames", "frame", config.outputs.frames, self.frames)
-        known = {m for s in config.outputs.metrics for m in METRIC_NAMES[s]} | set(METRIC_NAMES["base"])
+        sets = metric_names()
+        self.need("outputs.metrics", "metric set", config.outputs.metrics, set(sets) - {"base"})
+        known = {m for s in config.outputs.metrics for m in sets.get(s, ())} | set(sets["base"])
         self.need("expect", "metric of the chosen metric sets", config.expect, known)
         return self.errors
 
@@ -118,6 +120,8 @@ class _Checker:
                 self.need(f"{key}.target", "joint of the task", task.target, allowed)
             elif isinstance(task, FrameTaskConfig):
                 self.need(f"{key}.frame", "frame", [task.frame], self.frames)
+                if task.target is not None and task.target.frame is not None:
+                    self.need(f"{key}.target.frame", "frame", [task.target.frame], self.frames)
             elif isinstance(task, CoMTaskConfig) and task.target is not None:
                 self.need(f"{key}.target.above", "frame", task.target.above or [], self.frames)
             elif isinstance(task, ContactForceTaskConfig):
@@ -185,7 +189,9 @@ class _Checker:
 
         try:
             if isinstance(task, FrameTaskConfig):
-                FrameTarget.model_validate(target)
+                parsed = FrameTarget.model_validate(target)
+                self.need(f"{key}.target.frame", "frame", [parsed.frame] if parsed.frame else [],
+                          self.frames)
             elif isinstance(task, CoMTaskConfig):
                 parsed = CoMTarget.model_validate(target)
                 self.need(f"{key}.target.above", "frame", parsed.above or [], self.frames)
