@@ -552,7 +552,6 @@ class Event(Section):
 # --- outputs and the file ----------------------------------------------------------------
 
 
-PLOT_KINDS = ("torques", "weights", "com_zmp", "contact_forces", "distances")
 
 
 class Bound(Section):
@@ -561,12 +560,13 @@ class Bound(Section):
 
 
 class Outputs(Section):
-    """What a run writes: the HDF5 log (with ``frames``' poses), plots, and the metric sets
+    """What a run writes: the HDF5 log (with ``frames``' poses), the plots of
+    :data:`wbc.plots.PLOTS` (None: every kind the log has data for), and the metric sets
     of :mod:`wbc.scenarios.metric_sets` measured besides ``base``."""
 
     log: bool = True
     frames: list[Name] = []
-    plots: list[Literal["torques", "weights", "com_zmp", "contact_forces", "distances"]] | None = None
+    plots: list[Name] | None = None
     metrics: list[Name] = []
 
 

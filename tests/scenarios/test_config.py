@@ -76,6 +76,9 @@ def test_malformed_values_name_their_key(change, key, expected):
      "events[0].when.flag", "never_set"),
     ({"events": [{"name": "e", "when": {"time": 0.1}, "do": [{"open": ["seat"]}]}]},
      "events[0].do[0].open", "seat"),
+    ({"outputs": {"plots": ["torque"]}}, "outputs.plots", "torque"),
+    ({"outputs": {"metrics": ["sitting"]}}, "outputs.metrics", "sitting"),
+    ({"expect": {"pelvis_drop": {"max": 0.1}}}, "expect", "pelvis_drop"),
     ({"events": [{"name": "e", "when": {"time": 0.1}, "after": "ghost",
                   "do": [{"activate": "posture"}]}]}, "events[0].after", "ghost"),
 ])

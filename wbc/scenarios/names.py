@@ -88,6 +88,9 @@ class _Checker:
         self._walking()
         self._events()
         self.need("outputs.frames", "frame", config.outputs.frames, self.frames)
+        from wbc.plots import PLOTS
+
+        self.need("outputs.plots", "plot kind", config.outputs.plots or [], PLOTS)
         sets = metric_names()
         self.need("outputs.metrics", "metric set", config.outputs.metrics, set(sets) - {"base"})
         known = {m for s in config.outputs.metrics for m in sets.get(s, ())} | set(sets["base"])
