@@ -93,13 +93,18 @@ class Geometry(Section):
 
 
 class Drive(Section):
-    """A PD on an object's joint (Eq. 1.46) tracking ``offset + amplitude sin(2π t / period)``."""
+    """A PD on an object's joint (Eq. 1.46) tracking ``offset + amplitude sin(2π t / period)``.
+
+    ``gravity_compensation``: the drive also carries the weight on its joint (−g(q) on the
+    joint's DoF), as the thesis's moving board does (§3.2); otherwise the PD alone holds it.
+    """
 
     kp: NonNegative
     kd: NonNegative | None = None
     offset: Finite = 0.0
     amplitude: Finite = 0.0
     period: Positive = 1.0
+    gravity_compensation: bool = False
 
 
 class SceneObjectConfig(Section):

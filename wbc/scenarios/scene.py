@@ -116,12 +116,17 @@ def initial_configuration(config: ExperimentConfig, model: RobotModel) -> np.nda
 
 
 class ObjectDrive(JointPDController):
-    """PD servo of an object's joint on ``offset + amplitude sin(2π t / period)`` (Eq. 1.46)."""
+    """PD servo of an object's joint on ``offset + amplitude sin(2π t / period)`` (Eq. 1.46).
+
+    With ``gravity_compensation`` it adds −g(q) on the joint's DoF [N or N·m]: the weight
+    the joint carries, so that the PD only tracks (the thesis's board, §3.2).
+    """
 
     def __init__(self, joint: str, kp: float, kd: float, offset: float, amplitude: float,
-                 period: float, *, name: str) -> None:
+                 period: float, *, name: str, gravity_compensation: bool = False) -> None:
         super().__init__([joint], kp, kd, name=name)
         self.offset, self.amplitude, self.period = offset, amplitude, period
+        self.gravity_compensation = gravity_compensation
         self._clock: World | None = None
 
     def goal(self, t: float) -> tuple[float, float]:
@@ -138,7 +143,11 @@ class ObjectDrive(JointPDController):
     def update(self, dt: float):
         position, velocity = self.goal(self._clock.t + dt)
         self.set_target([position], [velocity])
-        return super().update(dt)
+        gforce, impedance = super().update(dt)
+        if self.gravity_compensation:
+            dofs = self._v_indices
+            gforce[dofs] -= self._clock.model.gravity_force[dofs]
+        return gforce, impedance
 
 
 @dataclass
@@ -149,6 +158,7 @@ class Scene:
     shapes: dict[str, Shape] = field(default_factory=dict)
     contacts: dict[str, SoftFingerContact] = field(default_factory=dict)
     closures: dict[str, BallAndSocketConstraint] = field(default_factory=dict)
+    drives: dict[str, ObjectDrive] = field(default_factory=dict)  # by object name
 
     def interaction(self, name: str):
         """A simulator contact or closure by name (None if the simulator has none)."""
@@ -174,8 +184,9 @@ def build_world(config: ExperimentConfig, model: RobotModel, q0: np.ndarray) -> 
         if obj.drive is not None:
             drive = obj.drive
             kd = drive.kd if drive.kd is not None else 2.0 * math.sqrt(drive.kp)
-            world.add_controller(ObjectDrive(joint, drive.kp, kd + obj.damping, drive.offset,
-                                             drive.amplitude, drive.period, name=f"{obj.name}_drive"))
+            scene.drives[obj.name] = world.add_controller(ObjectDrive(
+                joint, drive.kp, kd + obj.damping, drive.offset, drive.amplitude, drive.period,
+                name=f"{obj.name}_drive", gravity_compensation=drive.gravity_compensation))
         elif obj.damping > 0.0:
             world.add_controller(JointPDController([joint], 0.0, obj.damping, name=f"{obj.name}_damping"))
     if simulation.joint_limits:
