@@ -12,6 +12,7 @@ import math
 
 import pytest
 
+from tests.lqp.conftest import BACKENDS, TOLERANCE
 from tests.scenarios.conftest import CONFIGS, run_bundled
 
 WALKS = ("walking", "walking_pelvis_spine", "walking_short", "walking_side", "walking_backward",
@@ -83,3 +84,16 @@ def test_swinging_meets_the_swinging_criteria():
     assert metrics["zmp_worst_margin"] > 0.0
     assert metrics["root_drop"] < 0.05
     assert metrics["com_swing"] == pytest.approx(metrics["lipm_com_swing"], rel=0.2)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("name", ["standing", "swinging", "walking"])
+def test_bundled_configs_run_on_every_backend(name, backend):
+    # the first 1.2 s: standing still, the first swing of the ZMP, the walk's initial double
+    # support and first lift-off; each backend at its test tolerance (ADMM stalls below 1e-9)
+    code, metrics, _ = run_bundled(name, "--duration", "1.2", "--backend", backend,
+                                   "--set", f"controller.tolerance={TOLERANCE[backend]}",
+                                   "--no-plots", "--set", "expect={}")
+    assert metrics["error"] is None
+    assert metrics["qp_failures"] == 0, metrics["first_failure_time"]
+    assert metrics["root_drop"] < 0.01 and code == 0

@@ -7,7 +7,7 @@ Several backends default to loose tolerances (proxqp, osqp: ≈ 1e-3), so one to
 backend   options set from ε                                           max_iter
 ========  ===========================================================  ==========
 proxqp    eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
-          eps_duality_gap_abs = eps_duality_gap_rel = ε
+          eps_duality_gap_abs = eps_duality_gap_rel = ε (g)
 osqp      eps_abs = eps_rel = ε, polishing = True,                     max_iter
           polish_refine_iter = 10 (a), raise_error = False
 piqp      eps_abs = eps_rel = ε, check_duality_gap = True,             max_iter
@@ -35,6 +35,13 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
 (f) called directly (:mod:`wbc.solvers.cvxopt_ldl`): its default KKT solver, the only
     one qpsolvers reaches, rejects the whole-body QPs as rank-deficient; the LDLᵀ one
     solves again whatever it rejects or leaves unfinished.
+(g) its infeasibility test (thresholds not settable from Python) declares feasible
+    walking QPs "primal infeasible" at ε = 1e-10: 12 of the first 60 steps of the
+    bundled walk with spine and pelvis tasks, which then diverged under the fallback.
+    Such an answer is solved again with ``primal_infeasibility_solving = True`` (the
+    closest feasible point; accepted only if its primal residual meets ε, as any
+    answer): 0 failures on those steps. Not the default: on feasible problems that
+    mode stops at residuals ≈ 1.3 ε.
 
 Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
 table above, and its entries in the test tables (``tests/solvers``).
@@ -105,6 +112,17 @@ class BackendProfile:
         return None if iterations is None else int(np.atleast_1d(iterations)[0])
 
 
+def solve_with_proxqp(problem: qpsolvers.Problem, initvals: np.ndarray | None = None,
+                      **options: Any) -> qpsolvers.Solution:
+    """proxqp through qpsolvers; a "primal infeasible" answer is solved again in its
+    closest-feasible mode (note (g))."""
+    result = qpsolvers.solve_problem(problem, "proxqp", initvals=initvals, **options)
+    if "PRIMAL_INFEASIBLE" in str(_from_info("status")(result)):
+        retry = {**options, "primal_infeasibility_solving": True}
+        result = qpsolvers.solve_problem(problem, "proxqp", initvals=initvals, **retry)
+    return result
+
+
 BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
     "clarabel": BackendProfile(
         lambda eps: {"tol_gap_abs": eps, "tol_gap_rel": eps, "tol_feas": eps},
@@ -130,7 +148,7 @@ BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
         lambda eps: {"eps_abs": eps, "eps_rel": eps, "check_duality_gap": True,
                      "eps_duality_gap_abs": eps, "eps_duality_gap_rel": eps},
         iteration_limit="max_iter", warm_start=True, status=_from_info("status"),
-        iterations=_from_info("iter")),
+        iterations=_from_info("iter"), adapter=solve_with_proxqp),
     "quadprog": BackendProfile(
         lambda eps: {}, iteration_limit=None, warm_start=False,
         iterations=_from_extras("iterations")),
