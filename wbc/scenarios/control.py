@@ -27,7 +27,7 @@ from wbc.config import (
 )
 from wbc.lqp import BilateralClosure, LQPController, ObstacleAvoidance, PointContact
 from wbc.model import RobotModel
-from wbc.model.shapes import Shape, Sphere
+from wbc.model.shapes import Point, Shape, Sphere
 from wbc.solvers import SolverSettings
 from wbc.tasks import (
     CoMTask,
@@ -200,6 +200,19 @@ def walk_target(walking: Walking, goal: WalkGoal) -> tuple[np.ndarray, float]:
     return target, heading + goal.turn
 
 
+def avoided_pairs(config: ExperimentConfig, shapes: dict[str, Shape]) -> dict[str, tuple[Shape, Shape]]:
+    """{avoidance name: (sphere on its frame, the obstacle's shape)} of ``controller.avoidance``.
+
+    A radius of 0 stands for a point (the frame's origin)."""
+    pairs = {}
+    for avoid in config.controller.avoidance:
+        name = f"{avoid.name}_{avoid.frame}"
+        body = (Sphere(name, avoid.frame, radius=avoid.radius) if avoid.radius > 0.0
+                else Point(name, avoid.frame))
+        pairs[avoid.name] = (body, shapes[avoid.obstacle])
+    return pairs
+
+
 def build_controller(config: ExperimentConfig, model: RobotModel, shapes: dict[str, Shape],
                      walking: Walking | None) -> LQPController:
     """The LQP controller of ``config`` (model updated at the initial state)."""
@@ -214,11 +227,11 @@ def build_controller(config: ExperimentConfig, model: RobotModel, shapes: dict[s
     closures = [BilateralClosure(c.name, c.frame, c.other_frame, kind=c.kind, closed=c.closed)
                 for c in controller.closures]
     constraints = []
+    pairs = avoided_pairs(config, shapes)
     for avoid in controller.avoidance:
         options = {} if avoid.h3 is None else {"horizon": avoid.h3}
-        constraints.append(ObstacleAvoidance(
-            avoid.name, Sphere(f"{avoid.name}_{avoid.frame}", avoid.frame, radius=avoid.radius),
-            shapes[avoid.obstacle], margin=avoid.margin, step=config.dt, **options))
+        constraints.append(ObstacleAvoidance(avoid.name, *pairs[avoid.name], margin=avoid.margin,
+                                             step=config.dt, **options))
     settings = dict(backend=controller.backend)
     if controller.tolerance is not None:
         settings["tolerance"] = controller.tolerance

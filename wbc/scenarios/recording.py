@@ -8,6 +8,9 @@ Adds channels to the simulator's :class:`~wbc.sim.Hdf5Logger` (layout ``wbc.run/
     /control/contacts/<name>/closed (T,), force (T, 3) (point contacts, world axes)
     /com (T, 3), /zmp (T, 3) (NaN when no floor contact pushes), /support_polygon (T, K, 2)
     /walking/footsteps (N, 4): x, y, yaw, touch-down time; /events attrs log (JSON)
+    /distances/<avoidance> (T,) signed distance [m] of each avoided pair at the row's state
+    /drives/<object>/{position, reference} (T,) a driven object's joint coordinate and the
+        drive's goal at the row's time [m or rad]
     /scene/objects/<object>, /scene/floor: attrs for a viewer
 
 Row 0 is the initial state (no control step yet: zeros, NaN); row i holds the control
@@ -23,6 +26,8 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.lqp import PointContact
+from wbc.model.shapes import model_shape_distance
+from wbc.scenarios.control import avoided_pairs
 from wbc.scenarios.events import task_error
 from wbc.sim import Hdf5Logger
 from wbc.tasks import CoMTask, FrameTask, ZMPPreviewTask
@@ -104,6 +109,13 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
                 return current.force(name)[:3]
             logger.add_channel(f"{key}/force", force, (3,))
         logger.group_attrs[key] = {"frame": interaction.frame}
+    for name, (shape_a, shape_b) in avoided_pairs(run.config, run.scene.shapes).items():
+        logger.add_channel(f"distances/{name}", lambda a=shape_a, b=shape_b:
+                           model_shape_distance(model, a, b).distance)
+    for name, drive in run.scene.drives.items():
+        joint = model.q_slice(drive.joint_names[0]).start
+        logger.add_channel(f"drives/{name}/position", lambda j=joint: run.world.q[j])
+        logger.add_channel(f"drives/{name}/reference", lambda d=drive: d.goal(run.world.t)[0])
     measurements = run.measurements
     vertices = max(len(run.floor_contacts), 1)
     logger.add_channel("com", lambda: measurements.com, (3,))
