@@ -11,6 +11,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from wbc.exceptions import MissingDataError, UnknownNameError
+from wbc.plots.board import plot_board
 from wbc.plots.com_zmp import plot_com_zmp
 from wbc.plots.contact_forces import plot_contact_forces
 from wbc.plots.distances import plot_distances
@@ -25,6 +26,7 @@ PLOTS: dict[str, Callable[[RunLog, Path], Path]] = {
     "com_zmp": plot_com_zmp,
     "contact_forces": plot_contact_forces,
     "distances": plot_distances,
+    "board": plot_board,
 }
 
 
