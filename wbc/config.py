@@ -496,6 +496,14 @@ class WeightAction(Section):
     duration: NonNegative = 0.0
 
 
+class LevelAction(Section):
+    """Move task ``level`` to priority ``value`` of the hierarchical strategy (Algorithm 5,
+    0 the highest), at once: priorities are integers, a task cannot move gradually."""
+
+    level: Name
+    value: Annotated[int, Field(ge=0)]
+
+
 class GoalAction(Section):
     """A new target for task ``goal`` (same form as the task's ``target``)."""
 
@@ -541,7 +549,7 @@ class WalkAction(Section):
 
 
 Action = _keyed_union(WeightAction, GoalAction, ActivateAction, DeactivateAction, OpenAction,
-                      CloseAction, FlagAction, ClearFlagAction, WalkAction)
+                      CloseAction, FlagAction, ClearFlagAction, WalkAction, LevelAction)
 
 
 class Event(Section):

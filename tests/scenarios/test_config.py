@@ -52,6 +52,8 @@ def test_every_bundled_config_is_valid_and_names_resolve():
     ({"events": [{"name": "e", "when": {"time": 1.0}, "do": []}]}, "events[0].do", "at least 1"),
     ({"events": [{"name": "e", "when": {"time": 1.0}, "do": [{"weight": "posture", "value": -1}]}]},
      "events[0].do[0].value", "greater than or equal"),
+    ({"events": [{"name": "e", "when": {"time": 1.0}, "do": [{"level": "posture", "value": -1}]}]},
+     "events[0].do[0].value", "greater than or equal"),
     ({"controller": {"strategy": "lexicographic"}}, "controller.strategy", "'weighted'"),
     ({"controller": {"position_limits": {"l_knee": [0.1, -0.1]}}}, "controller", "below upper"),
 ])
@@ -76,6 +78,8 @@ def test_malformed_values_name_their_key(change, key, expected):
      "events[0].when.flag", "never_set"),
     ({"events": [{"name": "e", "when": {"time": 0.1}, "do": [{"open": ["seat"]}]}]},
      "events[0].do[0].open", "seat"),
+    ({"events": [{"name": "e", "when": {"time": 0.1}, "do": [{"level": "spine", "value": 2}]}]},
+     "events[0].do[0].level", "spine"),
     ({"outputs": {"plots": ["torque"]}}, "outputs.plots", "torque"),
     ({"outputs": {"metrics": ["sitting"]}}, "outputs.metrics", "sitting"),
     ({"expect": {"pelvis_drop": {"max": 0.1}}}, "expect", "pelvis_drop"),

@@ -149,6 +149,34 @@ def test_a_transition_from_zero_starts_from_a_negligible_weight(tmp_path):
     assert np.all(np.diff(weight[row(log, 0.11):]) >= 0.0)
 
 
+def test_a_level_action_moves_a_task_between_priorities(tmp_path):
+    # hierarchical strategy (Algorithm 5): an elbow task below a posture of every joint has
+    # no freedom left; moved above it, it bends the elbow towards its 0.9 rad
+    tasks = [{"name": "posture", "type": "joint", "kp": 10.0, "level": 0},
+             {"name": "arm", "type": "joint", "joints": ["l_elbow"], "kp": 100.0, "level": 1,
+              "target": {"l_elbow": 0.9}}]
+    events = [{"name": "promote", "when": {"time": 0.1},
+               "do": [{"level": "arm", "value": 0}, {"level": "posture", "value": 1}]}]
+    document = standing_document(duration=0.3, events=events, expect={}, tasks=tasks)
+    document["controller"] = {**document["controller"], "strategy": "hierarchical"}
+    path = tmp_path / "levels.yaml"
+    path.write_text(yaml.safe_dump(document))
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-plots"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    with h5py.File(out / "log.h5") as file:
+        log = {"timeline": file["timeline"][()], "q": file["q"][()],
+               "arm": file["control/tasks/arm/level"][()],
+               "posture": file["control/tasks/posture/level"][()]}
+    assert metrics["qp_failures"] == 0
+    assert log["arm"][row(log, 0.1)] == 1 and np.all(log["arm"][row(log, 0.11):] == 0)
+    assert log["posture"][row(log, 0.1)] == 0 and np.all(log["posture"][row(log, 0.11):] == 1)
+    elbow = log["q"][:, RobotModel.icub().q_slice("l_elbow").start]
+    assert abs(elbow[row(log, 0.1)] - elbow[0]) < 1e-3  # held by the posture above it
+    assert elbow[row(log, 0.3)] - elbow[row(log, 0.1)] > 0.1  # 0.4 rad to go at Kp = 100
+    assert metrics["events"][0]["actions"] == ["level arm → 0", "level posture → 1"]
+
+
 @functools.cache
 def _standing_text() -> str:
     return yaml.safe_dump(standing_document(duration=1.0))

@@ -3,10 +3,11 @@
 Each step, before the controller runs, every event not yet fired whose ``after`` event
 has fired checks its trigger at the current state; once it holds, the event fires
 ``delay`` seconds later (once). Actions move task weights by the logarithmic law of
-Eq. 2.50, set goals, (de)activate tasks, open or close contacts and closures in the
-controller and/or the simulator, raise flags (possibly later), or start a walk. This
-expresses sequences such as the thesis's stand-up (§3.1.1): when the CoM projection
-enters the feet's polygon, release the seat, then ramp the postures.
+Eq. 2.50 or tasks between priority levels, set goals, (de)activate tasks, open or close
+contacts and closures in the controller and/or the simulator, raise flags (possibly
+later), or start a walk. This expresses sequences such as the thesis's stand-up
+(§3.1.1): when the CoM projection enters the feet's polygon, release the seat, then
+ramp the postures.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from wbc.config import (
     FlagAction,
     FlagTrigger,
     GoalAction,
+    LevelAction,
     OpenAction,
     SupportTrigger,
     TaskErrorTrigger,
@@ -144,6 +146,9 @@ class EventEngine:
             else:
                 task.weight = action.value
             return f"weight {action.weight} → {action.value:g} in {action.duration:g} s"
+        if isinstance(action, LevelAction):
+            controller.task(action.level).level = action.value
+            return f"level {action.level} → {action.value}"
         if isinstance(action, GoalAction):
             set_task_goal(controller.task(action.goal), action.target, self.model, t, self.posture)
             return f"goal {action.goal} ← {action.target}"

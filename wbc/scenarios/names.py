@@ -25,6 +25,7 @@ from wbc.config import (
     FrameTaskConfig,
     GoalAction,
     JointTaskConfig,
+    LevelAction,
     OpenAction,
     SupportTrigger,
     TaskErrorTrigger,
@@ -169,9 +170,11 @@ class _Checker:
                 self._action(f"{key}.do[{j}]", action, tasks)
 
     def _action(self, key: str, action, tasks) -> None:
-        if isinstance(action, WeightAction | ActivateAction | DeactivateAction | GoalAction):
+        if isinstance(action, WeightAction | ActivateAction | DeactivateAction | GoalAction
+                      | LevelAction):
             task = {WeightAction: "weight", ActivateAction: "activate",
-                    DeactivateAction: "deactivate", GoalAction: "goal"}[type(action)]
+                    DeactivateAction: "deactivate", GoalAction: "goal",
+                    LevelAction: "level"}[type(action)]
             self.need(f"{key}.{task}", "task", [getattr(action, task)], self.tasks)
             if isinstance(action, GoalAction) and action.goal in tasks:
                 self._goal(key, tasks[action.goal], action.target)

@@ -3,8 +3,8 @@
 Adds channels to the simulator's :class:`~wbc.sim.Hdf5Logger` (layout ``wbc.run/1``):
 
     /control/tau (T, na), /control/success (T,), /control/{update,build,solve}_time (T,)
-    /control/tasks/<task>/{weight, active} (T,) of the control step, error (T,) ‖ε‖ of the
-        row's state to the goal at the row's time, goal (T, 7) frame / (T, 3) CoM
+    /control/tasks/<task>/{weight, active, level} (T,) of the control step, error (T,) ‖ε‖
+        of the row's state to the goal at the row's time, goal (T, 7) frame / (T, 3) CoM
     /control/contacts/<name>/closed (T,), force (T, 3) (point contacts, world axes)
     /com (T, 3), /zmp (T, 3) (NaN when no floor contact pushes), /support_polygon (T, K, 2)
     /walking/footsteps (N, 4): x, y, yaw, touch-down time; /events attrs log (JSON)
@@ -89,6 +89,7 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
         key = f"control/tasks/{task.name}"
         logger.add_channel(f"{key}/weight", lambda task=task: step_weight(task))
         logger.add_channel(f"{key}/active", lambda task=task: task.active, dtype=bool)
+        logger.add_channel(f"{key}/level", lambda task=task: task.level, dtype=int)
         logger.add_channel(f"{key}/error", lambda task=task: task_error(task, model, run.world.t))
         attrs = {"type": type(task).__name__, "level": task.level,
                  "frame": getattr(task, "frame", ""),
