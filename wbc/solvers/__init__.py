@@ -29,6 +29,8 @@ from wbc.solvers.equalities import (
 from wbc.solvers.hierarchical import HierarchicalStrategy
 from wbc.solvers.least_squares import LeastSquaresQP, state_least_squares
 from wbc.solvers.objective import Objective
+from wbc.solvers import observers
+from wbc.solvers.observers import observe_qps
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
 from wbc.solvers.solve import solve_qp
@@ -58,6 +60,7 @@ __all__ = [
     "available_backends",
     "build_qp",
     "independent_equalities",
+    "observe_qps",
     "solve_least_squares",
     "solve_qp",
     "state_least_squares",

@@ -14,6 +14,7 @@ from qpsolvers.exceptions import QPError as BackendError
 from qpsolvers.warnings import SparseConversionWarning
 
 from wbc.exceptions import DimensionError, NonFiniteError, QPError
+from wbc.solvers import observers
 from wbc.solvers._checks import as_vector
 from wbc.solvers.backends import BACKENDS
 from wbc.solvers.kkt import kkt_residuals, primal_residual
@@ -105,6 +106,8 @@ def solve_qp(problem: qpsolvers.Problem, settings: SolverSettings,
 def solve_checked_qp(problem: qpsolvers.Problem, settings: SolverSettings,
                      initvals: np.ndarray | None = None) -> Solution:
     """:func:`solve_qp` for a problem known to be well formed (built from checked blocks)."""
+    if observers.ACTIVE:
+        observers.notify(problem, settings)
     n = problem.q.size
     if problem.lb is not None and problem.ub is not None:
         crossed = np.flatnonzero(problem.lb > problem.ub)
