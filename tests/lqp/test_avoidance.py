@@ -8,6 +8,7 @@ import pytest
 
 from tests.conftest import random_configuration
 from tests.lqp.conftest import BACKENDS
+from tests.serial_arm import serial_arm
 from wbc import ConfigError, UnknownNameError
 from wbc.lqp import DecisionVector, LQPController, ObstacleAvoidance
 from wbc.model.shapes import model_shape_distance
@@ -100,3 +101,38 @@ def test_bad_pairs_fail_early(heavy_arm):
     pair = ObstacleAvoidance("bad", Point("p", "hand_tip"), WALL)
     with pytest.raises(UnknownNameError, match="hand_tip"):
         LQPController(heavy_arm, constraints=[pair])
+
+
+def test_an_obstacle_of_unobserved_acceleration_leaves_its_dofs_out_of_the_row():
+    """A board on a vertical slider under the arm's tip: its q̈ column only with the model's
+    acceleration; the distance rate counts its velocity either way (§3.3.2)."""
+    from wbc.model import PrismaticBody, RobotModel
+    from wbc.model.scene_objects import box_inertia
+    from wbc.model.shapes import Box
+
+    board = PrismaticBody("board", pin.SE3(np.eye(3), np.array([0.28, 0.0, -0.45])),
+                          box_inertia(1.0, (0.4, 0.4, 0.02)), axis=(0.0, 0.0, 1.0))
+    arm = RobotModel(serial_arm(gravity=(0.0, 0.0, -9.81)).model, objects=[board])
+    q = np.array([0.0, 0.5, 1.0, 0.0])
+    board_dof = arm.v_slice("board_joint").start
+    v = np.array([0.1, -0.2, 0.3, 0.0])
+    v[board_dof] = 0.05  # the board rises
+    arm.update(q, v)
+    shape = Box("board", "board", half_extents=(0.2, 0.2, 0.01))
+    rows = {}
+    for mode in ("model", "zero"):
+        pair = ObstacleAvoidance("board", HAND, shape, margin=0.0, obstacle_acceleration=mode)
+        layout = DecisionVector(arm)
+        pair.bind(arm, layout)
+        G, h = np.zeros((1, layout.size)), np.zeros(1)
+        pair.write_inequalities(arm, layout, G, h)
+        rows[mode] = (G[0, layout.acceleration], h[0])
+    _, jacobian, _ = pair.distance_terms(arm)
+    assert jacobian[board_dof] == pytest.approx(-1.0)  # the board's rise closes the gap
+    assert rows["model"][0][board_dof] == pytest.approx(1.0)
+    assert rows["zero"][0][board_dof] == 0.0
+    arm_dofs = np.arange(arm.nv) != board_dof
+    np.testing.assert_allclose(rows["zero"][0][arm_dofs], rows["model"][0][arm_dofs])
+    assert rows["zero"][1] == pytest.approx(rows["model"][1])  # a slider adds no drift
+    with pytest.raises(ConfigError, match="obstacle_acceleration"):
+        ObstacleAvoidance("board", HAND, shape, obstacle_acceleration="guess")
