@@ -219,7 +219,12 @@ class ControllerClosure(Section):
 
 
 class Avoidance(Section):
-    """Keep ``frame`` (a sphere of ``radius``) ``margin`` away from object ``obstacle`` (Eq. 2.7)."""
+    """Keep ``frame`` (a sphere of ``radius``, a point if 0) ``margin`` away from object
+    ``obstacle`` (Eq. 2.7).
+
+    ``obstacle_acceleration``: ``model`` (as the controller's model predicts it) or
+    ``zero`` (only its position and velocity are observed: a driven object, §3.3.2).
+    """
 
     name: Name
     frame: Name
@@ -227,6 +232,7 @@ class Avoidance(Section):
     obstacle: Name
     margin: NonNegative = 0.002
     h3: Positive | None = None
+    obstacle_acceleration: Literal["model", "zero"] = "model"
 
 
 class Controller(Section):
@@ -235,6 +241,8 @@ class Controller(Section):
     ``strategy``: weighted (Eq. 2.32) or hierarchical (Algorithm 6); ``formalism``:
     ``full`` (X = [q̈ w τ]) or ``action`` (χ = [w τ], Eq. 2.17). ``tolerance`` maps onto
     the backend's own tolerances; None takes the project's default for the backend.
+    ``avoid_obstacles``: false leaves the ``avoidance`` pairs out of the LQP (they are
+    still measured and logged: the run without avoidance of Fig. 3.13).
     """
 
     strategy: Literal["weighted", "hierarchical"] = "weighted"
@@ -252,6 +260,7 @@ class Controller(Section):
     contacts: list[ControllerContact] = []
     closures: list[ControllerClosure] = []
     avoidance: list[Avoidance] = []
+    avoid_obstacles: bool = True
 
     @model_validator(mode="after")
     def _position_limits(self) -> Controller:

@@ -78,3 +78,36 @@ def test_frame_goal_with_a_duration_follows_a_minimum_jerk_path(standing):
                                atol=1e-12)
     np.testing.assert_allclose(task.goal(model, 3.5).position.translation, start + [0, 0, 0.1],
                                atol=1e-12)
+
+
+@pytest.mark.parametrize("avoid_obstacles", [True, False])
+def test_avoidance_pairs_are_constraints_unless_switched_off(avoid_obstacles):
+    from wbc.lqp import ObstacleAvoidance
+    from wbc.model.shapes import Point, Sphere
+    from wbc.scenarios.control import avoided_pairs, build_controller
+    from wbc.scenarios.scene import build_world
+
+    ball = {"name": "ball", "geometry": {"kind": "sphere", "radius": 0.05},
+            "pose": {"position": [-0.2, -0.1, 0.5]}}
+    document = standing_document(environment={"objects": [ball]})
+    document["controller"] = {**document["controller"], "avoid_obstacles": avoid_obstacles,
+                              "avoidance": [
+        {"name": "hand", "frame": "l_hand_palm", "radius": 0.03, "obstacle": "ball"},
+        {"name": "wrist", "frame": "l_hand", "obstacle": "ball", "obstacle_acceleration": "zero"}]}
+    config = parse_config(document, "avoid.yaml")
+    model = build_model(config)
+    scene = build_world(config, model, initial_configuration(config, model))
+    pairs = avoided_pairs(config, scene.shapes)
+    assert isinstance(pairs["hand"][0], Sphere) and pairs["hand"][0].radius == 0.03
+    assert type(pairs["wrist"][0]) is Point  # radius 0: the frame's origin
+    assert pairs["hand"][1] is scene.shapes["ball"]
+    controller = build_controller(config, model, scene.shapes, None)
+    avoidances = {c.name: c for c in controller.builder.constraints
+                  if isinstance(c, ObstacleAvoidance)}
+    if avoid_obstacles:
+        assert sorted(avoidances) == ["hand", "wrist"]
+        assert avoidances["hand"].obstacle_acceleration == "model"
+        assert avoidances["wrist"].obstacle_acceleration == "zero"
+        assert avoidances["hand"].margin == 0.002
+    else:
+        assert avoidances == {}

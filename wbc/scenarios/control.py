@@ -228,10 +228,11 @@ def build_controller(config: ExperimentConfig, model: RobotModel, shapes: dict[s
                 for c in controller.closures]
     constraints = []
     pairs = avoided_pairs(config, shapes)
-    for avoid in controller.avoidance:
+    for avoid in controller.avoidance if controller.avoid_obstacles else ():
         options = {} if avoid.h3 is None else {"horizon": avoid.h3}
-        constraints.append(ObstacleAvoidance(avoid.name, *pairs[avoid.name], margin=avoid.margin,
-                                             step=config.dt, **options))
+        constraints.append(ObstacleAvoidance(
+            avoid.name, *pairs[avoid.name], margin=avoid.margin, step=config.dt,
+            obstacle_acceleration=avoid.obstacle_acceleration, **options))
     settings = dict(backend=controller.backend)
     if controller.tolerance is not None:
         settings["tolerance"] = controller.tolerance
