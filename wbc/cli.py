@@ -171,6 +171,8 @@ def build_parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="validate experiment files without running them")
     check.add_argument("configs", nargs="+", help="experiment files or bundled names")
     check.set_defaults(handler=_check)
+    from wbc.viz.command import add_command as add_view_command
+    add_view_command(commands)
     return parser
 
 

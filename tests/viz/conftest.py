@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import socket
 from collections.abc import Callable
 from pathlib import Path
 
@@ -42,9 +43,17 @@ LINK_FRAMES = [
 ]
 
 
+def free_port() -> int:
+    """A TCP port free on this machine now."""
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
 def wbc_run(config: str, out: Path, duration: float, *settings: str) -> Path:
-    """``wbc run CONFIG --duration D --out OUT --no-plots --quiet [--set K=V ...]``; the run folder."""
-    arguments = ["run", config, "--duration", str(duration), "--out", str(out), "--no-plots", "--quiet"]
+    """``wbc run CONFIG --duration D --out OUT --no-plots --quiet [--set K=V ...]``: the folder."""
+    arguments = ["run", config, "--duration", str(duration), "--out", str(out), "--no-plots",
+                 "--quiet"]
     for setting in settings:
         arguments += ["--set", setting]
     status = main(arguments)

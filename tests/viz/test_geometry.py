@@ -26,7 +26,8 @@ def test_logged_pose_becomes_position_and_scalar_first_quaternion():
     # a 90° turn about z: xyzw (0, 0, s, c) → wxyz (c, 0, 0, s)
     s = np.sqrt(0.5)
     np.testing.assert_allclose(wxyz_from_xyzw([0.0, 0.0, s, s * 1.0]), [s, 0.0, 0.0, s])
-    np.testing.assert_allclose(wxyz_from_xyzw(np.array([[1.0, 2.0, 3.0, 4.0]] * 2)), [[4.0, 1.0, 2.0, 3.0]] * 2)
+    batch = np.array([[1.0, 2.0, 3.0, 4.0]] * 2)
+    np.testing.assert_allclose(wxyz_from_xyzw(batch), [[4.0, 1.0, 2.0, 3.0]] * 2)
 
 
 def test_bad_pose_shapes_name_what_was_expected():
@@ -61,8 +62,9 @@ def test_support_polygon_outline_closes_over_its_finite_vertices():
     segments = polygon_outline_segments(square, height=0.01)
     assert segments.shape == (4, 2, 3)
     np.testing.assert_allclose(segments[:, :, 2], 0.01)
-    np.testing.assert_allclose(segments[:, 1, :2], np.roll(square[:4], -1, axis=0))  # each side ends where the next starts
-    assert polygon_outline_segments(square[[0, 1, 4]], 0.0).shape == (1, 2, 3)  # an edge: one segment
+    # each side ends where the next one starts
+    np.testing.assert_allclose(segments[:, 1, :2], np.roll(square[:4], -1, axis=0))
+    assert polygon_outline_segments(square[[0, 1, 4]], 0.0).shape == (1, 2, 3)  # an edge
     assert polygon_outline_segments(square[[0, 4]], 0.0).shape == (0, 2, 3)  # a point: nothing
 
 

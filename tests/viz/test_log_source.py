@@ -22,7 +22,8 @@ def test_finished_log_holds_every_dataset_and_attribute(standing_log):
     np.testing.assert_allclose(source.timeline, np.arange(STANDING_ROWS) * 0.01, atol=1e-12)
     with h5py.File(standing_log, "r") as file:
         np.testing.assert_array_equal(source.series["q"], file["q"][()])
-        np.testing.assert_array_equal(source.series["constraints/lf1/force"], file["constraints/lf1/force"][()])
+        force = "constraints/lf1/force"
+        np.testing.assert_array_equal(source.series[force], file[force][()])
         assert source.joint_names == tuple(json.loads(file.attrs["joint_names"]))
     assert source.series["q"].shape == (STANDING_ROWS, 39)
     assert source.joint_names[0] == "root_joint" and len(source.joint_names) == 33
@@ -92,6 +93,7 @@ def test_live_source_shows_the_loggers_rows_as_they_are_recorded(tmp_path):
     assert source.row_at(1.0) == 3  # the last row filled, not the preallocated end
     logger.finish()
     finished = Hdf5LogSource(tmp_path / "arm.h5")
-    for key in ("format", "nq", "nv", "na", "joint_names", "actuated_joint_names", "urdf_path", "experiment"):
+    for key in ("format", "nq", "nv", "na", "joint_names", "actuated_joint_names", "urdf_path",
+                "experiment"):
         assert np.all(np.asarray(source.attrs[key]) == np.asarray(finished.attrs[key])), key
     np.testing.assert_allclose(source.attrs["gravity"], finished.attrs["gravity"])

@@ -19,6 +19,7 @@ from wbc.viz.robot_view import (
 )
 
 ICUB_HEIGHT = 1.046  # [m] soles to the top of the head, in the neutral pose
+HEAD_MESH = "package://example-robot-data/robots/icub_description/meshes/upmc/visual/icub_head.dae"
 
 
 @pytest.fixture(scope="module")
@@ -32,8 +33,7 @@ def rotation_from_wxyz(wxyz: np.ndarray) -> np.ndarray:
 
 
 def test_mesh_references_resolve_to_installed_files(tmp_path):
-    reference = "package://example-robot-data/robots/icub_description/meshes/upmc/visual/icub_head.dae"
-    path = resolve_mesh_filename(reference, tmp_path)
+    path = resolve_mesh_filename(HEAD_MESH, tmp_path)
     assert path.is_file() and path.is_relative_to(example_robot_data_share())
     assert resolve_mesh_filename("meshes/a.stl", tmp_path) == tmp_path / "meshes" / "a.stl"
     assert resolve_mesh_filename("file:///x/a.stl", tmp_path).as_posix() == "/x/a.stl"
@@ -45,9 +45,7 @@ def test_up_axis_turns_are_rotations_taking_the_files_up_to_z(tmp_path):
         assert np.linalg.det(turn) == pytest.approx(1.0)
         up = np.eye(3)["XYZ".index(axis[0])]
         np.testing.assert_allclose(turn @ up, [0.0, 0.0, 1.0])
-    head = resolve_mesh_filename(
-        "package://example-robot-data/robots/icub_description/meshes/upmc/visual/icub_head.dae", tmp_path
-    )
+    head = resolve_mesh_filename(HEAD_MESH, tmp_path)
     assert collada_up_axis(head) == "Y_UP"
     (tmp_path / "z.dae").write_text("<COLLADA><asset><up_axis> Z_UP </up_axis></asset></COLLADA>")
     assert collada_up_axis(tmp_path / "z.dae") == "Z_UP"
@@ -73,7 +71,8 @@ def test_link_poses_are_pinocchios_with_the_quaternion_scalar_first(icub, rng, m
     swapped[3:7] = [q[6], q[3], q[4], q[5]]  # the same numbers in the wrong order
     swapped[3:7] /= np.linalg.norm(swapped[3:7])
     _, wrong = pose.link_poses(swapped)
-    assert not np.allclose(rotation_from_wxyz(wrong[root]), rotation_from_wxyz(quaternions[root]), atol=1e-3)
+    right = rotation_from_wxyz(quaternions[root])
+    assert not np.allclose(rotation_from_wxyz(wrong[root]), right, atol=1e-3)
 
 
 def test_standing_robot_meshes_stand_on_the_floor_upright(icub, meshes):

@@ -15,7 +15,9 @@ def wxyz_from_xyzw(quaternion: np.ndarray) -> np.ndarray:
     """Reorder quaternions ``[qx qy qz qw]`` → ``[qw qx qy qz]``, shape (..., 4)."""
     quaternion = np.asarray(quaternion, dtype=float)
     if quaternion.shape[-1] != 4:
-        raise DimensionError(f"quaternions must have 4 entries on the last axis, got {quaternion.shape}")
+        raise DimensionError(
+            f"quaternions must have 4 entries on the last axis, got {quaternion.shape}"
+        )
     return np.roll(quaternion, 1, axis=-1)
 
 
@@ -23,7 +25,9 @@ def split_pose(pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A logged pose ``[x y z qx qy qz qw]`` as (position [m] (3,), quaternion wxyz (4,))."""
     pose = np.asarray(pose, dtype=float)
     if pose.shape != (7,):
-        raise DimensionError(f"a pose must have shape (7,) (xyz + quaternion xyzw), got {pose.shape}")
+        raise DimensionError(
+            f"a pose must have shape (7,) (xyz + quaternion xyzw), got {pose.shape}"
+        )
     return pose[:3].copy(), wxyz_from_xyzw(pose[3:])
 
 
@@ -92,8 +96,12 @@ def footprint_segments(
     """
     footsteps = np.asarray(footsteps, dtype=float)
     if footsteps.ndim != 2 or footsteps.shape[1] < 3:
-        raise DimensionError(f"footsteps must have shape (N, 3+) (x, y, yaw), got {footsteps.shape}")
-    corners = 0.5 * np.array([[length, width], [-length, width], [-length, -width], [length, -width]])
+        raise DimensionError(
+            f"footsteps must have shape (N, 3+) (x, y, yaw), got {footsteps.shape}"
+        )
+    corners = 0.5 * np.array(
+        [[length, width], [-length, width], [-length, -width], [length, -width]]
+    )
     cos, sin = np.cos(footsteps[:, 2]), np.sin(footsteps[:, 2])
     rotation = np.stack([np.stack([cos, -sin], -1), np.stack([sin, cos], -1)], -2)  # (N, 2, 2)
     planar = footsteps[:, None, :2] + np.einsum("nij,cj->nci", rotation, corners)  # (N, 4, 2)

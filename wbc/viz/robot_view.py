@@ -29,12 +29,14 @@ from wbc.viz.geometry import wxyz_from_xyzw
 
 PACKAGE_PREFIX = "package://"
 FREE_FLYER = "root_joint"
+#: A link whose position [m] and quaternion moved less than this is not sent again (invisible).
+POSE_TOLERANCE = 1e-6
 #: Rotation taking a COLLADA file's axes to z-up ones. The COLLADA 1.4 spec's table of
 #: (right, up, in) axes: X_UP (−y, +x, +z), Y_UP (+x, +y, +z, the default), Z_UP (+x, +z, −y).
 UP_AXIS_TO_Z = {
     "Z_UP": np.eye(3),
     "Y_UP": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]),  # y → z, z → −y
-    "X_UP": np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]),  # x → z, y → −x, z → −y
+    "X_UP": np.array([[0.0, -1.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]]),  # x→z, y→−x, z→−y
 }
 
 
@@ -84,14 +86,17 @@ def visual_meshes(visual: yourdfpy.Visual, urdf_dir: Path) -> list[trimesh.Trime
     geometry = visual.geometry
     if geometry.mesh is not None:
         parts = load_mesh_file(resolve_mesh_filename(geometry.mesh.filename, urdf_dir))
-        scale = np.ones(3) if geometry.mesh.scale is None else np.broadcast_to(geometry.mesh.scale, 3)
+        scale = np.ones(3)
+        if geometry.mesh.scale is not None:
+            scale = np.broadcast_to(geometry.mesh.scale, 3)
         scaling = np.diag([*scale, 1.0])
         for part in parts:
             part.apply_transform(scaling)
     elif geometry.box is not None:
         parts = [trimesh.creation.box(extents=geometry.box.size)]
     elif geometry.cylinder is not None:
-        parts = [trimesh.creation.cylinder(radius=geometry.cylinder.radius, height=geometry.cylinder.length)]
+        cylinder = geometry.cylinder
+        parts = [trimesh.creation.cylinder(radius=cylinder.radius, height=cylinder.length)]
     elif geometry.sphere is not None:
         parts = [trimesh.creation.icosphere(radius=geometry.sphere.radius)]
     else:
@@ -109,7 +114,7 @@ def load_urdf(urdf_path: Path) -> yourdfpy.URDF:
             str(urdf_path), build_scene_graph=False, load_meshes=False,
             build_collision_scene_graph=False, load_collision_meshes=False,
         )
-    except (OSError, ValueError, KeyError, SyntaxError) as exc:  # lxml's parse errors are SyntaxErrors
+    except (OSError, ValueError, KeyError, SyntaxError) as exc:  # lxml's errors are SyntaxErrors
         raise ConfigError(f"cannot load the robot description {str(urdf_path)!r}: {exc}") from exc
 
 
@@ -117,7 +122,9 @@ def link_meshes(urdf_path: Path) -> dict[str, list[trimesh.Trimesh]]:
     """{link: its visual meshes in the link's frame [m]} for the links that have some."""
     urdf = load_urdf(urdf_path)
     meshes = {
-        link.name: [mesh for visual in link.visuals for mesh in visual_meshes(visual, urdf_path.parent)]
+        link.name: [
+            mesh for visual in link.visuals for mesh in visual_meshes(visual, urdf_path.parent)
+        ]
         for link in urdf.robot.links
     }
     return {link: parts for link, parts in meshes.items() if parts}
@@ -155,7 +162,8 @@ class RobotPose:
         ``q`` is a row of ``/q``: free flyer ``[x y z qx qy qz qw]`` then the joints; the
         scene objects' coordinates after the robot's are ignored.
         """
-        pin.framesForwardKinematics(self.robot.model, self._data, np.asarray(q[: self.nq], dtype=float))
+        robot_q = np.asarray(q[: self.nq], dtype=float)
+        pin.framesForwardKinematics(self.robot.model, self._data, robot_q)
         for index, frame_id in enumerate(self._frame_ids):
             self._poses[index] = pin.SE3ToXYZQUAT(self._data.oMf[frame_id])
         return self._poses[:, :3], wxyz_from_xyzw(self._poses[:, 3:])
@@ -172,7 +180,11 @@ class RobotView:
     """
 
     def __init__(
-        self, server: viser.ViserServer, urdf_path: Path, joint_names: Sequence[str], root: str = "/robot"
+        self,
+        server: viser.ViserServer,
+        urdf_path: Path,
+        joint_names: Sequence[str],
+        root: str = "/robot",
     ) -> None:
         meshes_by_link = link_meshes(urdf_path)
         self.pose = RobotPose(urdf_path, joint_names, sorted(meshes_by_link))
@@ -182,6 +194,7 @@ class RobotView:
             self.link_nodes.append(server.scene.add_frame(f"{root}/{link}", show_axes=False))
             for index, mesh in enumerate(meshes_by_link[link]):
                 server.scene.add_mesh_trimesh(f"{root}/{link}/mesh_{index}", mesh)
+        self._sent = np.full((len(self.link_nodes), 7), np.inf)  # last position + wxyz sent
 
     @property
     def visible(self) -> bool:
@@ -192,8 +205,15 @@ class RobotView:
         self.root.visible = value
 
     def show(self, q: np.ndarray) -> None:
-        """Place every link at its pose for the logged configuration ``q``."""
+        """Place every link at its pose for the logged configuration ``q``.
+
+        Only the links that moved by more than :data:`POSE_TOLERANCE` are sent (one
+        message per pose change: a robot standing still costs almost nothing).
+        """
         positions, quaternions = self.pose.link_poses(q)
-        for handle, position, quaternion in zip(self.link_nodes, positions, quaternions):
-            handle.position = position
-            handle.wxyz = quaternion
+        poses = np.hstack([positions, quaternions])
+        moved = np.flatnonzero(np.any(np.abs(poses - self._sent) > POSE_TOLERANCE, axis=1))
+        for index in moved:
+            self.link_nodes[index].position = positions[index]
+            self.link_nodes[index].wxyz = quaternions[index]
+        self._sent[moved] = poses[moved]
