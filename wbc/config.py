@@ -571,6 +571,28 @@ class Event(Section):
     do: Annotated[list[Action], Field(min_length=1)]
 
 
+# --- decision engine ---------------------------------------------------------------------
+
+
+class DecisionConfig(Section):
+    """The decision engine (chapter 4) driving the task weights from a ``rules`` file
+    (:mod:`wbc.decision.config`; path relative to the experiment file).
+
+    ``mission``: constant fuzzy percepts (``GetBox: 1``); ``chair``, ``box``: objects the
+    percepts measure; ``grasp``: {hand frame: box frame} pairs of ``dHandBox``; ``feet``:
+    the support points; ``seat_points``: the buttock frames.
+    """
+
+    rules: str
+    mission: dict[Name, Annotated[float, Field(ge=0.0, le=1.0)]] = {}
+    chair: Name | None = None
+    box: Name | None = None
+    grasp: dict[Name, Name] = {}
+    feet: Annotated[list[Name], Field(min_length=3)] = ["lf1", "lf2", "lf3", "lf4",
+                                                         "rf1", "rf2", "rf3", "rf4"]
+    seat_points: list[Name] = ["l_gluteal", "r_gluteal"]
+
+
 # --- outputs and the file ----------------------------------------------------------------
 
 
@@ -606,6 +628,7 @@ class ExperimentConfig(Section):
     tasks: list[TaskConfig] = []
     walking: WalkingConfig | None = None
     events: list[Event] = []
+    decision: DecisionConfig | None = None
     outputs: Outputs = Outputs()
     expect: dict[Name, Bound] = {}
 

@@ -100,6 +100,11 @@ class Experiment:
                                    do=[WalkAction(walk=config.walking.goal)]))
         self.events = EventEngine(events, model, self.scene, self.controller, self.walking,
                                   self.posture)
+        self.decision = None
+        if config.decision is not None:
+            from wbc.decision.runner import DecisionRunner
+
+            self.decision = DecisionRunner(self, config.decision, base_dir)
         self.wall_time = 0.0
 
     @classmethod
@@ -141,6 +146,8 @@ class Experiment:
         try:
             for step in range(steps):
                 self.events.update(world.t)
+                if self.decision is not None:
+                    self.decision.update(world.t)
                 world.step(config.dt)
                 self.measurements.update()
                 for metric in metric_sets:

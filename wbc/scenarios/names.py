@@ -88,6 +88,7 @@ class _Checker:
         self._tasks()
         self._walking()
         self._events()
+        self._decision()
         self.need("outputs.frames", "frame", config.outputs.frames, self.frames)
         from wbc.plots import PLOTS
 
@@ -144,6 +145,19 @@ class _Checker:
         for foot, names in walking.sole_contacts.items():
             self.need(f"walking.sole_contacts.{foot}", "controller contact", names,
                       self.controller_contacts)
+
+    def _decision(self) -> None:
+        decision = self.config.decision
+        if decision is None:
+            return
+        for key in ("chair", "box"):
+            name = getattr(decision, key)
+            if name is not None:
+                self.need(f"decision.{key}", "object", [name], self.objects)
+        self.need("decision.grasp", "frame", [*decision.grasp, *decision.grasp.values()],
+                  self.frames)
+        self.need("decision.feet", "frame", decision.feet, self.frames)
+        self.need("decision.seat_points", "frame", decision.seat_points, self.frames)
 
     def _events(self) -> None:
         events = self.config.events

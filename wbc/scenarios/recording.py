@@ -117,6 +117,8 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
         joint = model.q_slice(drive.joint_names[0]).start
         logger.add_channel(f"drives/{name}/position", lambda j=joint: run.world.q[j])
         logger.add_channel(f"drives/{name}/reference", lambda d=drive: d.goal(run.world.t)[0])
+    if run.decision is not None:
+        add_decision_channels(logger, run)
     measurements = run.measurements
     vertices = max(len(run.floor_contacts), 1)
     logger.add_channel("com", lambda: measurements.com, (3,))
@@ -136,6 +138,25 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
     if config.environment.floor is not None:
         logger.group_attrs["scene/floor"] = {"height": config.environment.floor.height,
                                              "rgba": np.array(config.environment.floor.rgba)}
+
+
+def add_decision_channels(logger: Hdf5Logger, run: Experiment) -> None:
+    """/decision/<action>/interest (T,) and /decision/percepts/<name> (T,) of the engine."""
+    decision = run.decision
+
+    def interest(name: str) -> float:
+        return 0.0 if decision.decision is None else decision.decision.interests[name]
+
+    def percept(name: str) -> float:
+        return float(decision.percepts.get(name, np.nan))
+
+    for name in decision.actions:
+        logger.add_channel(f"decision/{name}/interest", lambda n=name: interest(n))
+    names = [*decision.fuzzy, *sorted({k for a in decision.actions.values()
+                                       for k in type(a).provides}), "dHandBox", "dCoMinCH",
+             "dCapture", "dKnees", "dGlutealChair", "boxHeight"]
+    for name in dict.fromkeys(names):
+        logger.add_channel(f"decision/percepts/{name}", lambda n=name: percept(n))
 
 
 def add_run_summary(logger: Hdf5Logger, run: Experiment) -> None:
