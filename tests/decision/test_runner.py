@@ -50,8 +50,9 @@ def write(tmp_path, rules=RULES, **changes):
 def test_the_engine_weights_the_tasks_of_a_standing_robot(tmp_path):
     path = write(tmp_path)
     out = tmp_path / "run"
-    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-plots"]) == 0
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
     metrics = json.loads((out / "metrics.json").read_text())
+    assert (out / "plots" / "decision.png").stat().st_size > 10_000
     assert metrics["action_sequence"] == ["balance", "stand"]  # sit is never wanted
     assert metrics["peak_interests"]["sit"] == 0.0
     with h5py.File(out / "log.h5") as log:

@@ -16,10 +16,15 @@ SIZES = {"torques": torques.SIZE, "com_zmp": com_zmp.SIZE}
 RUNNER_GROUPS = ("control", "com", "zmp", "support_polygon", "events", "scene")
 
 
+#: The kinds whose data the standing fixture log has (no board, no decision engine).
+FIXTURE_KINDS = ("torques", "weights", "com_zmp", "contact_forces", "distances")
+
+
 def test_every_kind_is_a_png_of_its_size_with_ink(standing_log, tmp_path):
     paths = make_plots(standing_log, tmp_path / "plots")
-    assert paths == [tmp_path / "plots" / f"{kind}.png" for kind in PLOTS]
-    for kind, path in zip(PLOTS, paths):
+    drawn = [kind for kind in PLOTS if kind in FIXTURE_KINDS]
+    assert paths == [tmp_path / "plots" / f"{kind}.png" for kind in drawn]
+    for kind, path in zip(drawn, paths):
         assert_drawn(path, SIZES.get(kind, FIGURE_SIZE), DPI)
     gc.collect()
     assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]  # none left open

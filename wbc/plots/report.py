@@ -14,6 +14,7 @@ from wbc.exceptions import MissingDataError, UnknownNameError
 from wbc.plots.board import plot_board
 from wbc.plots.com_zmp import plot_com_zmp
 from wbc.plots.contact_forces import plot_contact_forces
+from wbc.plots.decision import plot_decision
 from wbc.plots.distances import plot_distances
 from wbc.plots.run_log import RunLog
 from wbc.plots.torques import plot_torques
@@ -27,6 +28,7 @@ PLOTS: dict[str, Callable[[RunLog, Path], Path]] = {
     "contact_forces": plot_contact_forces,
     "distances": plot_distances,
     "board": plot_board,
+    "decision": plot_decision,
 }
 
 
