@@ -56,7 +56,7 @@ def hand_tasks(run: Experiment, frames: tuple[str, ...] = PALMS) -> dict[str, Fr
 
 
 def hand_errors(run: Experiment, tasks: dict[str, FrameTask]) -> list[float]:
-    """Distance [m] of each hand task's frame to its goal position now (model at the world's state)."""
+    """Distance [m] of each hand task's frame to its goal position (model at the world's state)."""
     model, t = run.model, run.world.t
     return [float(np.linalg.norm(model.frame_position(task.frame)
                                  - task.goal(model, t).position.translation))
@@ -79,13 +79,15 @@ class BoardMetrics:
     within :attr:`return_tolerance` of its goal (NaN if none does before the run ends or
     the next contact); ``board_tracking_error``/``_rms``: largest and RMS |board − reference|
     over the run, ``board_contact_tracking_error`` the largest during the first contact phase,
-    ``board_peak`` the board's highest joint coordinate.
+    ``board_peak`` the board's highest joint coordinate; ``hand_error_at_board_low``: the
+    hands' largest error when the board is lowest (farthest from them).
     """
 
     name = "board"
     names = ("peak_contact_force", "impact_force", "contact_impulse", "contact_start",
              "contact_end", "contact_steps", "board_tracking_error", "board_tracking_rms",
-             "board_contact_tracking_error", "board_peak", "hand_peak_error", "hand_return_time", "final_hand_error")
+             "board_contact_tracking_error", "board_peak", "hand_peak_error", "hand_return_time",
+             "hand_error_at_board_low", "final_hand_error")
     contact_threshold = 1e-3
     return_tolerance = 2e-3
     median_window = 5
@@ -127,7 +129,8 @@ class BoardMetrics:
             contact_tracking = float(tracking[phase[0]:phase[1] + 1].max())
         dt = run.config.dt
         return {
-            "peak_contact_force": float(running_median(forces, self.median_window).max()) if forces.size else nan,
+            "peak_contact_force": (float(running_median(forces, self.median_window).max())
+                                   if forces.size else nan),
             "impact_force": float(forces.max()) if forces.size else nan,
             "contact_impulse": float(forces.sum() * dt),
             "contact_start": start,
@@ -139,6 +142,8 @@ class BoardMetrics:
             "board_peak": float(max(self.positions)) if self.positions else nan,
             "hand_peak_error": float(errors.max()) if errors.size else nan,
             "hand_return_time": return_time,
+            "hand_error_at_board_low": (float(errors[int(np.argmin(self.positions))])
+                                        if errors.size else nan),
             "final_hand_error": float(errors[-1]) if errors.size else nan,
         }
 
