@@ -26,7 +26,8 @@ def board_comparison_figure(logs: Sequence[RunLog], labels: Sequence[str] | None
         raise ConfigError("a board comparison needs at least one run log")
     labels = list(labels) if labels is not None else [log.experiment for log in logs]
     if len(labels) != len(logs):
-        raise ConfigError(f"a board comparison needs one label per log ({len(logs)}), got {len(labels)}")
+        raise ConfigError(f"a board comparison needs one label per log ({len(logs)}), "
+                          f"got {len(labels)}")
     width, height = FIGURE_SIZE
     figure = Figure(figsize=(width * (0.35 + 0.55 * len(logs)), height), dpi=DPI)
     FigureCanvasAgg(figure)
