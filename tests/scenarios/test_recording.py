@@ -15,7 +15,8 @@ from wbc.scenarios import Experiment
 SPHERE = {"name": "ball", "geometry": {"kind": "sphere", "radius": 0.05},
           "pose": {"position": [-0.15, -0.12, 0.45]}}
 BOARD = {"name": "board", "joint": "prismatic", "mass": 1.0,
-         "geometry": {"kind": "box", "size": [0.1, 0.4, 0.02]}, "pose": {"position": [-0.4, 0.0, 0.5]},
+         "geometry": {"kind": "box", "size": [0.1, 0.4, 0.02]},
+         "pose": {"position": [-0.4, 0.0, 0.5]},
          "drive": {"kp": 10.0, "amplitude": 0.04, "period": 3.0, "gravity_compensation": True}}
 HAND_RADIUS = 0.03
 

@@ -102,7 +102,8 @@ class ObstacleAvoidance(Constraint):
         return 1
 
     def _side_terms(self, model: RobotModel):
-        """(d [m], (nᵀJ_b, −nᵀJ_a) [nv], (nᵀȧ_b, −nᵀȧ_a) [m/s²]) at the model's last update."""
+        """(d [m], (nᵀJ_b, −nᵀJ_a) [nv], (nᵀȧ_b, −nᵀȧ_a) [m/s²]) at the model's last update:
+        the shapes' parts of J_d and J̇_d q̇."""
         proximity = model_shape_distance(model, self.shape_a, self.shape_b)
         frame_a, frame_b = self.shape_a.frame, self.shape_b.frame
         normal = proximity.normal
