@@ -431,6 +431,9 @@ class WalkingConfig(Section):
     horizon: Positive = 1.7
     jerk_weight: Positive = 1e-6
     foot_kp: Positive = 150.0
+    #: h of the preview's pendulum [m]; default the CoM height above the soles at the start
+    #: (give it when the robot starts seated and walks after standing up)
+    com_height: Positive | None = None
     soles: dict[Literal["left", "right"], Name] = {"left": "l_sole", "right": "r_sole"}
     sole_contacts: dict[Literal["left", "right"], list[Name]] = {
         "left": ["lf1", "lf2", "lf3", "lf4"], "right": ["rf1", "rf2", "rf3", "rf4"]}
