@@ -21,6 +21,7 @@ import h5py
 import numpy as np
 import pytest
 
+from tests.lqp.conftest import BACKENDS
 from tests.plots.conftest import assert_drawn
 from tests.scenarios.conftest import CONFIGS, run_bundled
 from wbc.model.shapes import model_shape_distance
@@ -151,6 +152,22 @@ def test_the_soft_removal_follows_the_thesis_sequence():
         weight = log["control/tasks/l_seat_acceleration/weight"][()]
         assert weight[timeline <= times["release_seat"]][1:].min() == 1.0
         assert weight[-1] == pytest.approx(1e-6)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_every_backend_empties_and_leaves_the_seat_alike(backend):
+    # the soft removal's first 1.45 s: the CoM's rise, the unloading, the release; at the
+    # configs' tolerance (1e-8); OSQP's ADMM needs more than its 4000 default iterations
+    # in the step after the release
+    options = ["--duration", "1.45", "--backend", backend, "--no-plots", "--set", "expect={}"]
+    if backend == "osqp":
+        options += ["--set", "controller.max_iterations=20000"]
+    code, metrics, _ = run_bundled(SOFT, *options)
+    reference = _metrics(SOFT)
+    assert code == 0 and metrics["error"] is None and metrics["qp_failures"] == 0
+    assert metrics["release_time"] == pytest.approx(reference["release_time"], abs=1e-9)
+    assert metrics["seat_force_at_release"] < 1.0
+    assert metrics["max_torque_jump"] <= _metrics(ABRUPT)["max_torque_jump"] / 5.0
 
 
 def test_the_torque_rate_limit_is_never_exceeded():
