@@ -178,5 +178,13 @@ def test_page_draws_the_robot_and_follows_the_time_slider(view_server, tmp_path)
         moved = inside(robot_at_start ^ robot_at_end, upper_body, margin=20)
         print(f"pose change: {moved.sum()} pixels of the upper body's outline")
         assert moved.sum() >= ARM_MIN_PIXELS
+
+        play = browser.evaluate("(() => { const b = Array.from(document.querySelectorAll('button'))"
+                                ".find(b => b.innerText.trim() === 'Play'); if (!b) return null;"
+                                " const r = b.getBoundingClientRect();"
+                                " return [r.x + r.width / 2, r.y + r.height / 2]; })()")
+        assert play is not None, "no Play button"
+        browser.click(*play)
+        wait_for_text(browser, "row 31 / 31", timeout=20.0)  # played from the start to the end
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=20) == 0  # Ctrl-C stops the server cleanly

@@ -138,6 +138,20 @@ def test_an_older_log_shows_what_it_has_and_says_what_it_lacks(open_viewer, edit
     assert viewer.panels.weights.names == ()
 
 
+def test_decision_interests_are_bars_when_the_log_has_them(open_viewer, edited_log):
+    def decide(file: h5py.File) -> None:
+        rows = len(file["timeline"])
+        file["decision/walk/interest"] = np.linspace(0.0, 1.0, rows)
+        file["decision/grasp/interest"] = np.full(rows, 0.25)
+
+    viewer = open_viewer(edited_log(decide))
+    assert viewer.panels.interests is not None
+    assert viewer.panels.interests.names == ("grasp", "walk")
+    viewer.show_row(15)
+    content = viewer.panels.interests.html.content
+    assert "width:25.0%" in content and "width:50.0%" in content  # interests in [0, 1]: full = 1
+
+
 def replay(viewer: Viewer, start: float) -> float:
     """Play from log time ``start`` to the end at the clock's speed; the wall time it took [s]."""
     viewer.clock.seek(start)

@@ -49,11 +49,11 @@ class BarsPanel:
         )
         self._series = [source.series[f"{group}/{name}/{quantity}"] for name in self.names]
         self._scale = floor
-        self._html = server.gui.add_html("") if self.names else None
+        self.html = server.gui.add_html("") if self.names else None
         self._shown = ""
 
     def show(self, row: int) -> None:
-        if self._html is None:
+        if self.html is None:
             return
         values = np.array([float(values[row]) for values in self._series])
         finite = values[np.isfinite(values)]
@@ -61,7 +61,7 @@ class BarsPanel:
             self._scale = max(self._scale, float(finite.max()))
         content = bars_html(self.names, values, self._scale)
         if content != self._shown:  # weights rarely change: send only what changed
-            self._html.content = self._shown = content
+            self.html.content = self._shown = content
 
 
 def read_metrics(log_path: Path) -> dict[str, Any] | None:
