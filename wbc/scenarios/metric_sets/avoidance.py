@@ -45,7 +45,9 @@ class AvoidanceMetrics:
     def __init__(self, run: Experiment) -> None:
         config = run.config
         if not config.controller.avoidance:
-            raise ConfigError("the avoidance metrics need 'controller.avoidance' pairs")
+            raise ConfigError("the avoidance metrics need 'controller.avoidance' pairs (to run "
+                              "without the constraint, keep them and set "
+                              "'controller.avoid_obstacles: false')")
         self.pairs = avoided_pairs(config, run.scene.shapes)
         self.margins = {a.name: a.margin for a in config.controller.avoidance}
         frames = tuple(dict.fromkeys(a.frame for a in config.controller.avoidance))

@@ -1,4 +1,4 @@
-"""The helpers of the board metric set (wbc.scenarios.metric_sets.board)."""
+"""Metric sets of the chapter-3 experiments (wbc.scenarios.metric_sets): board, avoidance."""
 
 from __future__ import annotations
 
@@ -34,3 +34,15 @@ def test_the_return_time_runs_from_the_contact_end_to_the_last_exit_from_toleran
     again = forces.copy()
     again[5] = 1.0
     assert np.isnan(metrics._return_time(times, again, errors, 2))
+
+
+def test_the_avoidance_metrics_without_pairs_say_how_to_run_without_the_constraint():
+    from tests.scenarios.conftest import standing_document
+    from wbc.config import parse_config
+    from wbc.exceptions import ConfigError
+    from wbc.scenarios import Experiment
+
+    document = standing_document(duration=0.02, outputs={"metrics": ["avoidance"]}, expect={})
+    experiment = Experiment(parse_config(document, "no_pairs.yaml"))
+    with pytest.raises(ConfigError, match="avoid_obstacles: false"):
+        experiment.run(plots=False)
