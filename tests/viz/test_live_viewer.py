@@ -36,20 +36,25 @@ class Stopwatch:
         pass
 
 
-def check_overhead(viewer: LiveViewer, wall: float, steps: int, min_frames: int) -> None:
-    """≤ 30 frames a second, drawing ≤ max_share of the run, the last row shown at the end."""
+def check_overhead(viewer: LiveViewer, wall: float, steps: int, min_frames: int,
+                   per_step: float) -> None:
+    """≤ 30 frames a second, drawing ≤ max_share of the run (give or take a frame), and
+    otherwise at most ``per_step`` [s] a step."""
     overhead = np.array(viewer.overhead)
-    stats = viewer.viewer.stats
-    frames = len(stats.wall) - 2  # the first (at build) and last (at finish) are outside the run
+    # the first frame (at build) and the last (at finish) are drawn outside the run's steps
+    drawing = np.array(viewer.viewer.stats.duration[1:-1])
+    frames = drawing.size
     assert overhead.size == steps
-    assert frames <= 30.0 * wall + 1
-    assert frames >= min_frames  # it did draw while running
-    per_step = 20e-6  # [s] reading the clock and the frame test at every step
-    assert overhead.sum() <= viewer.max_share * wall + steps * per_step + max(stats.duration)
-    print(f"\nlive view: {frames} frames in {wall:.2f} s of run, overhead per step mean "
-          f"{1e6 * overhead.mean():.0f} µs (median {1e6 * np.median(overhead):.1f} µs, max "
-          f"{1e3 * overhead.max():.1f} ms), {100 * overhead.sum() / wall:.1f} % of the run; "
-          f"frame median {1e3 * np.median(stats.duration):.2f} ms")
+    assert min_frames <= frames <= 30.0 * wall + 1
+    assert drawing.sum() <= viewer.max_share * wall + drawing.max()
+    others = overhead.sum() - drawing.sum()
+    assert others <= steps * per_step
+    share = 100 * drawing.sum() / wall
+    print(f"\nlive view: {frames} frames in {wall:.2f} s of run, drawing "
+          f"{1e3 * drawing.sum():.0f} ms ({share:.1f} % of the run, median "
+          f"{1e3 * np.median(drawing):.2f} ms a frame), other work {1e6 * others / steps:.0f} µs "
+          f"a step; overhead per step mean {1e6 * overhead.mean():.0f} µs, "
+          f"{100 * overhead.sum() / wall:.1f} % of the run")
 
 
 def test_live_view_follows_the_run_without_slowing_it(tmp_path):
@@ -73,7 +78,13 @@ def test_live_view_follows_the_run_without_slowing_it(tmp_path):
             np.testing.assert_allclose(node.position, position, rtol=1e-5, atol=1e-6)
         rows = np.array(viewer.viewer.stats.rows)
         assert np.all(np.diff(rows) > 0)  # always the newest row: forward, skipping rows
-        check_overhead(viewer, watch.end - watch.start, steps, min_frames=3)
+        check_overhead(viewer, watch.end - watch.start, steps, min_frames=3, per_step=20e-6)
+        # once the run is over, Play replays it from the start (the view stops following)
+        viewer.viewer.play()
+        time.sleep(0.3)
+        assert 10 <= viewer.viewer.shown_row <= 80
+        assert not viewer.viewer.controls.requests.follow
+        assert viewer.viewer.controls.follow.value is False
     finally:
         viewer.close()
 
@@ -99,7 +110,8 @@ def test_live_view_of_an_experiment_records_the_runners_series(tmp_path):
         written = Hdf5LogSource(tmp_path / "log.h5")  # the run's own log, by the runner's logger
         np.testing.assert_allclose(source.series["com"], written.series["com"], atol=1e-12)
         np.testing.assert_allclose(source.series["q"], written.series["q"], atol=1e-12)
-        check_overhead(viewer, watch.end - watch.start, 30, min_frames=1)
+        # besides drawing, the viewer's own logger records the runner's channels every step
+        check_overhead(viewer, watch.end - watch.start, 30, min_frames=1, per_step=1e-3)
     finally:
         viewer.close()
 

@@ -103,6 +103,14 @@ class Controls:
         with self.requests.lock:
             self.requests.redraw = True
 
+    def stop_following(self) -> None:
+        """Leave the newest row of a live run for the clock, from the row shown (lock held)."""
+        if self.requests.follow:
+            self.requests.follow = False
+            self.clock.seek(self.time_slider.value)
+            if self.follow is not None:
+                self.follow.value = False  # its callback ignores the server's own changes
+
     def _connect(self) -> None:
         @self.play_button.on_click
         def _(event: viser.GuiEvent) -> None:
@@ -110,8 +118,8 @@ class Controls:
                 if self.clock.playing:
                     self.clock.pause()
                 else:
+                    self.stop_following()
                     self.clock.play()
-                    self.requests.follow = False
                 self.requests.redraw = True
 
         @self.speed.on_update
@@ -124,11 +132,9 @@ class Controls:
             if event.client is None:  # the viewer moved the slider itself
                 return
             with self.requests.lock:
+                self.stop_following()
                 self.clock.seek(self.time_slider.value)
-                self.requests.follow = False
                 self.requests.redraw = True
-            if self.follow is not None:
-                self.follow.value = False
 
         @self.force_scale.on_update
         def _(event: viser.GuiEvent) -> None:
@@ -140,9 +146,11 @@ class Controls:
                 if event.client is None:
                     return
                 with self.requests.lock:
-                    self.requests.follow = self.follow.value
                     if self.follow.value:
+                        self.requests.follow = True
                         self.clock.pause()
+                    else:
+                        self.stop_following()
                     self.requests.redraw = True
 
     def show(self, row: int, t: float, rows: int, playing: bool) -> None:

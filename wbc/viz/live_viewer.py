@@ -7,9 +7,9 @@ simulation shows fewer rows, a fast one skips rows). Drawing also waits until it
 taken at most ``max_share`` (10 %) of the wall time since the previous frame: a frame
 of d seconds is followed by d (1 − s)/s seconds of simulation at least, so the viewer
 slows the run by at most that share (plus a clock reading per step), whatever the
-cost of drawing on the machine. The GUI's callbacks only record what
-the user asked; the next frame applies it. When the run ends the viewer keeps serving
-and replays the finished log until :meth:`LiveViewer.close`.
+cost of drawing on the machine. The GUI's callbacks only record what the user asked;
+the next frame applies it. When the run ends the viewer keeps serving and replays the
+finished log until :meth:`LiveViewer.close`.
 """
 
 from __future__ import annotations
@@ -63,16 +63,16 @@ class LiveViewer:
         record: bool = False,
         name: str = "viewer",
     ) -> None:
+        if not max_frame_rate > 0.0:
+            raise ConfigError(f"max_frame_rate must be positive, got {max_frame_rate}")
+        if not 0.0 < max_share <= 1.0:
+            raise ConfigError(f"max_share must be in (0, 1], got {max_share}")
         self.logger = logger
         self.record = record
         self.source = LiveLogSource(logger)
         self.name = name
         self.server = viser.ViserServer(host=host, port=port, label="wbc (live)", verbose=False)
         self.viewer: Viewer | None = None
-        if not max_frame_rate > 0.0:
-            raise ConfigError(f"max_frame_rate must be positive, got {max_frame_rate}")
-        if not 0.0 < max_share <= 1.0:
-            raise ConfigError(f"max_share must be in (0, 1], got {max_share}")
         self.period = 1.0 / float(max_frame_rate)
         self.max_share = float(max_share)
         self.overhead: list[float] = []

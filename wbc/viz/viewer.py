@@ -110,7 +110,9 @@ class Viewer:
         notes += [note for overlay in self.overlays for note in overlay.notes]
         self._forces = next(o for o in self.overlays if isinstance(o, ContactForcesOverlay))
         timeline = source.timeline
-        dt = float(np.median(np.diff(timeline))) if timeline.size > 1 else 0.01
+        # the slider's step: the run's dt (known before the rows of a live run), else the rows'
+        spacing = float(np.median(np.diff(timeline))) if timeline.size > 1 else 0.01
+        dt = float(source.attrs.get("dt", spacing))
         self.clock = ReplayClock(timeline[0], timeline[-1], speed)
         self.controls = Controls(
             self.server, self.clock, self.overlays, self.robot, notes, live=live, dt=dt
@@ -188,8 +190,8 @@ class Viewer:
     def play(self) -> None:
         """Start the replay from the current time (as the Play button does)."""
         with self.controls.requests.lock:
+            self.controls.stop_following()
             self.clock.play()
-            self.controls.requests.follow = False
 
     def stop(self) -> None:
         """Stop the frame loop (the server keeps serving until :meth:`close`)."""
