@@ -93,17 +93,20 @@ def _run(args: argparse.Namespace) -> int:
     experiment = Experiment.from_file(path, _overrides(args))
     config = experiment.config
     out = Path(args.out) if args.out else Path("runs") / config.name
-    observers = []
+    viewers = []
     if args.view:
         from wbc.viz import LiveViewer
 
-        observers.append(LiveViewer.for_experiment(experiment, port=args.port))
+        def live_view(logger):
+            viewers.append(LiveViewer(logger, port=args.port))
+            print(f"  3D view: {viewers[-1].url}", flush=True)
+            return viewers[-1]
     if not args.quiet:
         print(f"{config.name}: {config.description}".rstrip(": "))
         print(f"  {config.duration:g} s at dt = {config.dt:g} s, {config.controller.strategy} "
               f"{config.controller.formalism} LQP on {config.controller.backend}; output {out}/")
     result = experiment.run(out, progress=None if args.quiet else _progress_bar(),
-                            observers=observers, plots=not args.no_plots)
+                            viewers=[live_view] if args.view else (), plots=not args.no_plots)
     if not args.quiet:
         metrics = result.metrics
         print(f"  {metrics['steps']} steps, {metrics['qp_failures']} failed QPs, control step "
@@ -118,6 +121,9 @@ def _run(args: argparse.Namespace) -> int:
         if result.error:
             print(f"  error: {result.error}")
         print(f"  {'passed' if result.passed else 'FAILED'}: {out / 'metrics.json'}")
+    if viewers:
+        print(f"  the run is over; serving the 3D view at {viewers[0].url} until Ctrl-C", flush=True)
+        viewers[0].serve_forever()
     return 0 if result.passed else 1
 
 

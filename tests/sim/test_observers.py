@@ -120,7 +120,7 @@ def test_hdf5_log_records_added_channels_datasets_and_attributes(pendulum, tmp_p
     logger = Hdf5Logger(tmp_path / "extra.h5")
     logger.add_channel("extra/time_squared", lambda: world.t ** 2)
     logger.add_channel("extra/q_copy", lambda: world.q, shape=(3,))
-    logger.add_dataset("static/table", np.arange(6.0).reshape(2, 3))
+    logger.add_dataset("static/table", np.arange(6.0).reshape(2, 3), attrs={"unit": "m"})
     logger.attrs["experiment"] = "pendulum"
     logger.group_attrs["extra"] = {"unit": "s2"}
     with pytest.raises(ConfigError, match="already recorded"):
@@ -132,6 +132,7 @@ def test_hdf5_log_records_added_channels_datasets_and_attributes(pendulum, tmp_p
         np.testing.assert_allclose(file["extra/time_squared"][:], timeline ** 2, atol=1e-15)
         np.testing.assert_allclose(file["extra/q_copy"][:], file["q"][:])
         np.testing.assert_array_equal(file["static/table"][:], np.arange(6.0).reshape(2, 3))
+        assert file["static/table"].attrs["unit"] == "m"
         assert file.attrs["experiment"] == "pendulum"
         assert file["extra"].attrs["unit"] == "s2"
 

@@ -119,3 +119,31 @@ def test_live_view_of_an_experiment_records_the_runners_series(tmp_path):
 def test_rates_are_checked():
     with pytest.raises(ConfigError, match="max_share"):
         LiveViewer(Hdf5Logger("unused.h5"), port=free_port(), host="127.0.0.1", max_share=0.0)
+
+
+def test_live_view_reads_the_runs_own_log(tmp_path):
+    """``wbc run --view``: the viewer is built on the run's logger, no second recording."""
+    from wbc.scenarios import Experiment
+
+    experiment = Experiment.from_file(data_dir("configs") / "standing.yaml",
+                                      {"duration": STANDING_DURATION})
+    made = []
+
+    def live_view(logger):
+        made.append(LiveViewer(logger, port=free_port(), host="127.0.0.1"))
+        return made[-1]
+
+    try:
+        experiment.run(tmp_path, viewers=[live_view], plots=False)
+        viewer = made[0]
+        assert not viewer.record and viewer.source.rows == 31 and viewer.viewer.shown_row == 30
+        from wbc.viz import Hdf5LogSource
+
+        written = Hdf5LogSource(tmp_path / "log.h5")
+        np.testing.assert_array_equal(viewer.source.series["q"], written.series["q"])
+    finally:
+        for viewer in made:
+            viewer.close()
+    with pytest.raises(ConfigError, match="live view reads the run's log"):
+        Experiment.from_file(data_dir("configs") / "standing.yaml",
+                             {"duration": STANDING_DURATION}).run(None, viewers=[live_view])

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from wbc.config import Event, ExperimentConfig, TimeTrigger, WalkAction, load_config
-from wbc.exceptions import SimulationDiverged
+from wbc.exceptions import ConfigError, SimulationDiverged
 from wbc.lqp import BehaviourController
 from wbc.scenarios.control import build_controller, build_walking
 from wbc.scenarios.events import EventEngine
@@ -118,14 +118,26 @@ class Experiment:
         """(mid-feet goal [m], final heading [rad]) of the last walk started, if any."""
         return self.events.walk_goals[-1] if self.events.walk_goals else None
 
+    def step(self) -> None:
+        """One step: events and decision at the current state, the world (with the
+        controller inside), then the measurements at the new state."""
+        t = self.world.t
+        self.events.update(t)
+        if self.decision is not None:
+            self.decision.update(t)
+        self.world.step(self.config.dt)
+        self.measurements.update()
+
     def run(self, out_dir: str | Path | None = None, *, progress: Progress | None = None,
-            observers: Sequence = (), plots: bool = True) -> RunResult:
+            observers: Sequence = (), viewers: Sequence[Callable] = (),
+            plots: bool = True) -> RunResult:
         """Simulate ``config.duration`` and write the outputs into ``out_dir`` (if given).
 
         ``observers``: extra simulator observers (``init(world, timeline)``, ``update(dt)``,
-        ``finish()``), e.g. a live viewer; they see the run's logger through their own
-        reference. A diverging simulation stops the run; what was recorded is written and
-        :attr:`RunResult.error` says why.
+        ``finish()``). ``viewers``: factories ``logger -> observer`` of observers that read
+        the run's log as it fills (a live 3D view); they need ``out_dir``. A diverging
+        simulation stops the run; what was recorded is written and :attr:`RunResult.error`
+        says why.
         """
         config, world = self.config, self.world
         steps = int(round(config.duration / config.dt))
@@ -135,6 +147,10 @@ class Experiment:
         if out is not None and config.outputs.log:
             logger = Hdf5Logger(out / "log.h5", frames=config.outputs.frames)
             add_run_channels(logger, self)
+        if viewers and logger is None:
+            raise ConfigError("a live view reads the run's log: give an output folder and "
+                              "keep outputs.log on")
+        observers = [*observers, *(make(logger) for make in viewers)]
         self.measurements.update()
         metric_sets = [REGISTRY[n](self) for n in ("base", *config.outputs.metrics)]
         if logger is not None:
@@ -145,11 +161,7 @@ class Experiment:
         clock = time.perf_counter()
         try:
             for step in range(steps):
-                self.events.update(world.t)
-                if self.decision is not None:
-                    self.decision.update(world.t)
-                world.step(config.dt)
-                self.measurements.update()
+                self.step()
                 for metric in metric_sets:
                     metric.update(self)
                 if logger is not None:

@@ -78,6 +78,7 @@ class Hdf5Logger:
         self.group_attrs: dict[str, dict[str, object]] = {}
         self._channels: dict[str, tuple[Callable[[], ArrayLike], tuple[int, ...], type]] = {}
         self._datasets: dict[str, np.ndarray] = {}
+        self._dataset_attrs: dict[str, dict[str, object]] = {}
         self._series: dict[str, np.ndarray] = {}
         self._rows = 0
 
@@ -91,9 +92,11 @@ class Hdf5Logger:
             raise ConfigError(f"{self.name}: channel {key!r} is already recorded")
         self._channels[key] = (sample, tuple(shape), dtype)
 
-    def add_dataset(self, key: str, data: ArrayLike) -> None:
-        """Write ``data`` as dataset ``key`` at :meth:`finish` (static, not per row)."""
+    def add_dataset(self, key: str, data: ArrayLike,
+                    attrs: Mapping[str, object] | None = None) -> None:
+        """Write ``data`` as dataset ``key`` (with ``attrs``) at :meth:`finish` (static, not per row)."""
         self._datasets[key] = np.asarray(data)
+        self._dataset_attrs[key] = dict(attrs or {})
 
     @property
     def series(self) -> Mapping[str, np.ndarray]:
@@ -199,7 +202,9 @@ class Hdf5Logger:
             for key, values in self._series.items():
                 file.create_dataset(key, data=values[: self._rows])
             for key, data in self._datasets.items():
-                file.create_dataset(key, data=data)
+                dataset = file.create_dataset(key, data=data)
+                for name, value in self._dataset_attrs[key].items():
+                    dataset.attrs[name] = value
             for shape in world.shapes.values():
                 group = file.require_group(f"shapes/{shape.name}")
                 group.attrs["kind"] = type(shape).__name__
