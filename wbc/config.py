@@ -434,6 +434,9 @@ class WalkingConfig(Section):
     #: h of the preview's pendulum [m]; default the CoM height above the soles at the start
     #: (give it when the robot starts seated and walks after standing up)
     com_height: Positive | None = None
+    #: K_H and K_N of the walking tasks (§2.3.1.4-2.3.1.5)
+    homogenization: Literal["identity", "inertia", "inverse_inertia"] = "identity"
+    normalization: Literal["identity", "inverse_inertia"] = "identity"
     soles: dict[Literal["left", "right"], Name] = {"left": "l_sole", "right": "r_sole"}
     sole_contacts: dict[Literal["left", "right"], list[Name]] = {
         "left": ["lf1", "lf2", "lf3", "lf4"], "right": ["rf1", "rf2", "rf3", "rf4"]}

@@ -184,7 +184,8 @@ def build_walking(config: ExperimentConfig, model: RobotModel) -> Walking | None
                                 starting_foot=steps.starting_foot,
                                 lateral_length=steps.lateral_length, turn=steps.turn)
     return Walking(model, config.dt, parameters=parameters, horizon=walking.horizon,
-                   com_height=walking.com_height,
+                   com_height=walking.com_height, homogenization=walking.homogenization,
+                   normalization=walking.normalization,
                    jerk_weight=walking.jerk_weight, foot_kp=walking.foot_kp, weight=walking.weight,
                    soles=dict(walking.soles),
                    sole_contacts={foot: tuple(n) for foot, n in walking.sole_contacts.items()})

@@ -73,6 +73,7 @@ class Walking:
         soles: {``"left"``/``"right"``: sole frame name}.
         sole_contacts: {``"left"``/``"right"``: names of that sole's controller contacts}.
         name: prefix of the task names.
+        homogenization, normalization: K_H and K_N of the CoM and feet tasks (:class:`Task`).
     """
 
     def __init__(
@@ -92,6 +93,8 @@ class Walking:
         soles: Mapping[str, str] | None = None,
         sole_contacts: Mapping[str, Sequence[str]] | None = None,
         name: str = "walk",
+        homogenization: str = "identity",
+        normalization: str = "identity",
     ) -> None:
         self.model = model
         self.soles = dict(soles or ICUB_SOLES)
@@ -110,11 +113,12 @@ class Walking:
         height = float(model.com()[2] - ground) if com_height is None else float(com_height)
         self.preview = ZMPPreviewController(dt, height, horizon, jerk_weight)
         mid_feet = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
+        scaling = dict(homogenization=homogenization, normalization=normalization)
         self.com_task = ZMPPreviewTask(f"{name}_com", self.preview, ConstantZMP(mid_feet),
-                                       tracking=tracking, kp=com_kp, weight=weight)
+                                       tracking=tracking, kp=com_kp, weight=weight, **scaling)
         self.foot_tasks = {
             foot: FrameTask(f"{name}_{sole}", sole, kp=foot_kp, kd=foot_kd, weight=weight,
-                            active=False)
+                            active=False, **scaling)
             for foot, sole in self.soles.items()
         }
         self.pattern: WalkingPattern | None = None
