@@ -148,6 +148,27 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench(args: argparse.Namespace) -> int:
+    import subprocess
+
+    from wbc.exceptions import ResourceNotFound
+    from wbc.model.resources import data_dir
+
+    try:
+        script = data_dir("benchmarks") / args.name / "run.py"
+    except ResourceNotFound:
+        script = None
+    if script is None or not script.is_file():
+        raise ResourceNotFound(f"wbc bench runs benchmarks/{args.name}/run.py of a source "
+                               f"checkout, not found next to the wbc package: clone the "
+                               f"repository and install it with `pip install -e .`")
+    forwarded = ["--record"] * args.record + ["--skip-closed-loop"] * args.skip_closed_loop
+    for option in ("settings", "backends"):
+        forwarded += [f"--{option}", *getattr(args, option)] if getattr(args, option) else []
+    forwarded += ["--out", args.out] if args.out else []
+    return subprocess.call([sys.executable, str(script), *forwarded])
+
+
 def build_parser() -> argparse.ArgumentParser:
     from wbc import __version__
 
@@ -177,6 +198,15 @@ def build_parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="validate experiment files without running them")
     check.add_argument("configs", nargs="+", help="experiment files or bundled names")
     check.set_defaults(handler=_check)
+
+    bench = commands.add_parser("bench", help="run a benchmark of a source checkout (benchmarks/)")
+    bench.add_argument("name", choices=["solvers"], help="solvers: the QP backends compared")
+    bench.add_argument("--record", action="store_true", help="record the QP test set again first")
+    bench.add_argument("--settings", nargs="+", help="default high_accuracy low_accuracy (all)")
+    bench.add_argument("--backends", nargs="+", help="QP backends (default: every installed one)")
+    bench.add_argument("--out", help="folder of solvers.md and solvers.png (benchmarks/results)")
+    bench.add_argument("--skip-closed-loop", action="store_true", help="only the recorded QPs")
+    bench.set_defaults(handler=_bench)
     from wbc.viz.command import add_command as add_view_command
     add_view_command(commands)
     return parser
