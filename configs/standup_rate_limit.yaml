@@ -23,12 +23,9 @@ simulation:
     - {frames: [l_gluteal, r_gluteal], against: chair, mu: 1.5}
 controller:
   backend: daqp
-  # The two buttock points lie on the two thighs: with both feet fixed, the constant
-  # distance between the hips makes one combination of their six rows depend on the others,
-  # and its targets agree only up to terms in the contact points' residual speeds (5e-8 to
-  # 1e-7 at rest): a tolerance of 1e-10 rejects that as inconsistent (91 failed QPs), 1e-8
-  # accepts it.
-  tolerance: 1.0e-8
+  # the buttock points are on the pelvis (one rigid body): their contact rows stay
+  # consistent at the tolerance of the other experiments
+  tolerance: 1.0e-10
   # τ̇_max of Eq. 2.49 [N·m/s] on every joint (the thesis gives no value): at most 1 N·m
   # per 10 ms step, an eighth of the 8 N·m jump of the abrupt removal.
   torque_rate_limit: 100.0

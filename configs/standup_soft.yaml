@@ -24,12 +24,9 @@ simulation:
     - {frames: [l_gluteal, r_gluteal], against: chair, mu: 1.5}
 controller:
   backend: daqp
-  # The two buttock points lie on the two thighs: with both feet fixed, the constant
-  # distance between the hips makes one combination of their six rows depend on the others,
-  # and its targets agree only up to terms in the contact points' residual speeds (5e-8 to
-  # 1e-7 at rest): a tolerance of 1e-10 rejects that as inconsistent (91 failed QPs), 1e-8
-  # accepts it.
-  tolerance: 1.0e-8
+  # the buttock points are on the pelvis (one rigid body): their contact rows stay
+  # consistent at the tolerance of the other experiments
+  tolerance: 1.0e-10
   contacts:
     - {frames: [lf1, lf2, lf3, lf4, rf1, rf2, rf3, rf4], mu: 1.5}
     - {frames: [l_gluteal, r_gluteal], mu: 1.5}

@@ -1388,14 +1388,14 @@
     </joint>
     <link name="l_gluteal" />
     <joint name="l_gluteal_fixed_joint" type="fixed">
-        <origin xyz="-0.0499997796 -0.0300003673 -3.22485173e-07" rpy="1.57079898 6.3267949e-06 -1.57078898" />
-        <parent link="l_upper_leg" />
+        <origin xyz="-0.0208618018 -0.068100188 -0.174349841" rpy="-3.14159 0.174533327 -3.14159" />
+        <parent link="root_link" />
         <child link="l_gluteal" />
     </joint>
     <link name="r_gluteal" />
     <joint name="r_gluteal_fixed_joint" type="fixed">
-        <origin xyz="-0.0500002204 -0.0299996327 -1.10194804e-07" rpy="1.57079633 3.6732051e-06 -1.57080367" />
-        <parent link="r_upper_leg" />
+        <origin xyz="-0.0208618018 0.0681 -0.174349841" rpy="-3.14159265 0.174533327 -3.14159265" />
+        <parent link="root_link" />
         <child link="r_gluteal" />
     </joint>
     <link name="l_hand_palm" />

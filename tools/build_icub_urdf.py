@@ -43,6 +43,10 @@ SOLID_APPROXIMATION = {
     "r_ankle_2": ("sphere", 0.02),
 }
 
+#: Hip flexion of the seated pose that places the buttock contact points [rad] (80°:
+#: thighs 10° below the horizontal with the shanks vertical on a 0.238 m seat).
+SEATED_HIP_FLEXION = 1.396263
+
 #: Half-sizes of the thesis's foot contact rectangle [m]: 0.13 m long, 0.054 m wide.
 FOOT_HALF_LENGTH, FOOT_HALF_WIDTH = 0.065, 0.027
 
@@ -136,14 +140,25 @@ def main() -> None:
         for k, (x, y) in enumerate(corners, start=1):
             add_frame(robot, f"{side}f{k}", f"{side}_sole", pin.SE3(np.eye(3), np.array([x, y, 0.0])))
 
-    # Buttock contacts on the back of each thigh, 3 cm below the hip joint, 5 cm
-    # behind the thigh axis; z is the outward normal (+x of root in the neutral pose,
-    # pointing down onto the seat when the hip is flexed).
+    # Buttock contacts: where the back of each thigh (3 cm below the hip joint, 5 cm
+    # behind the thigh axis) rests on a seat with the hips flexed SEATED_HIP_FLEXION, z
+    # the outward normal (down onto the seat). They are fixed to the pelvis (root_link),
+    # as the ischia that bear a seated body: two points on one rigid body keep their
+    # contact rows consistent, where points on the two thighs, with both feet fixed,
+    # make one combination of the rows depend on the others.
     normal_backward = pin.SE3(pin.utils.rotate("y", np.pi / 2), np.zeros(3))
-    for side, sign in (("l", -1.0), ("r", 1.0)):
+    seated = pin.neutral(model)
+    for side in "lr":
+        seated[model.joints[model.getJointId(f"{side}_hip_pitch")].idx_q] = SEATED_HIP_FLEXION
+    seated_data = model.createData()
+    pin.framesForwardKinematics(model, seated_data, seated)
+    for side in "lr":
         hip = world_placement(f"{side}_upper_leg").translation
-        world = pin.SE3(normal_backward.rotation, hip + np.array([0.05, 0.0, -0.03]))
-        add_frame(robot, f"{side}_gluteal", f"{side}_upper_leg", local(f"{side}_upper_leg", world))
+        neutral = pin.SE3(normal_backward.rotation, hip + np.array([0.05, 0.0, -0.03]))
+        thigh = model.getFrameId(f"{side}_upper_leg")
+        on_thigh = world_placement(f"{side}_upper_leg").inverse() * neutral
+        world = seated_data.oMf[thigh] * on_thigh  # the root is at the origin in both poses
+        add_frame(robot, f"{side}_gluteal", "root_link", local("root_link", world))
 
     # Palm grasp frame on the inner face of each hand (x along the fingers, z the
     # outward palm normal), and two handle points 3 cm apart along the fingers.

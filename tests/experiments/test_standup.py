@@ -21,7 +21,7 @@ import h5py
 import numpy as np
 import pytest
 
-from tests.lqp.conftest import BACKENDS
+from tests.lqp.conftest import BACKENDS, TOLERANCE
 from tests.plots.conftest import assert_drawn
 from tests.scenarios.conftest import CONFIGS, run_bundled
 from wbc.model.shapes import model_shape_distance
@@ -156,10 +156,11 @@ def test_the_soft_removal_follows_the_thesis_sequence():
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_every_backend_empties_and_leaves_the_seat_alike(backend):
-    # the soft removal's first 1.45 s: the CoM's rise, the unloading, the release; at the
-    # configs' tolerance (1e-8); OSQP's ADMM needs more than its 4000 default iterations
-    # in the step after the release
-    options = ["--duration", "1.45", "--backend", backend, "--no-plots", "--set", "expect={}"]
+    # the soft removal's first 1.45 s: the CoM's rise, the unloading, the release; at each
+    # backend's test tolerance (ADMM stalls below 1e-9); OSQP's ADMM needs more than its
+    # 4000 default iterations in the step after the release
+    options = ["--duration", "1.45", "--backend", backend, "--no-plots", "--set", "expect={}",
+               "--set", f"controller.tolerance={TOLERANCE[backend]}"]
     if backend == "osqp":
         options += ["--set", "controller.max_iterations=20000"]
     code, metrics, _ = run_bundled(SOFT, *options)
