@@ -60,13 +60,18 @@ def versions(backends: Sequence[str]) -> dict[str, str]:
     return found
 
 
-def _number(value: float, digits: int = 1) -> str:
-    """Fixed point below 1e4, scientific above (the means of failures reach 1e10)."""
+def _number(value: float, digits: int = 1, scientific_above: float = 1e4) -> str:
+    """Fixed point, or scientific from ``scientific_above`` on (the means of failures
+    reach 1e10)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "—"
     if math.isinf(value):
         return "∞"
-    return f"{value:.{digits}f}" if abs(value) < 1e4 else f"{value:.1e}"
+    return f"{value:.{digits}f}" if abs(value) < scientific_above else f"{value:.1e}"
+
+
+def _microseconds(value: float) -> str:
+    return _number(value, 0, scientific_above=math.inf)
 
 
 def _scientific(value: float) -> str:
@@ -88,7 +93,7 @@ def setting_table(evaluation: Evaluation, setting: str) -> str:
     for backend, s in summarize(evaluation, setting).items():
         rows.append([backend, _number(s.success_rate), _number(s.runtime_shm),
                      _number(s.primal_shm), _number(s.dual_shm), _number(s.gap_shm),
-                     _number(s.runtime_median_us, 0), _number(s.runtime_p99_us, 0),
+                     _microseconds(s.runtime_median_us), _microseconds(s.runtime_p99_us),
                      _scientific(s.primal_median), _scientific(s.dual_median),
                      _scientific(s.gap_median)])
     return _table(("backend", *SETTING_COLUMNS), rows)
@@ -100,8 +105,9 @@ def closed_loop_table(results: Sequence, scenario: str) -> str:
         if r.scenario != scenario:
             continue
         rows.append([r.backend, f"{r.tolerance:.0e}", "yes" if r.passed else "**no**",
-                     str(r.qp_failures), _number(r.step_mean_us, 0), _number(r.step_median_us, 0),
-                     _number(r.step_p99_us, 0), _scientific(r.replay_torque_error),
+                     str(r.qp_failures), _microseconds(r.step_mean_us),
+                     _microseconds(r.step_median_us), _microseconds(r.step_p99_us),
+                     _scientific(r.replay_torque_error),
                      str(r.replay_failures), _scientific(r.closed_loop_torque_error)])
     return _table(CLOSED_LOOP_COLUMNS, rows)
 
