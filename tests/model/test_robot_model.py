@@ -107,6 +107,30 @@ def test_drifts_equal_the_time_derivative_of_jacobian_times_velocity(icub, rng):
         np.testing.assert_allclose(icub.com_drift(), expected, atol=1e-6 * (1 + np.abs(expected).max()))
 
 
+def test_spatial_drift_is_the_classical_one_less_omega_cross_v(icub, rng):
+    """J̇ q̇ of the spatial velocity: classical drift − ω × v, checked by finite differences."""
+    for _ in range(N_CONFIGURATIONS):
+        q = random_configuration(icub, rng)
+        v = rng.normal(size=icub.nv)
+        icub.update(q, v)
+        for frame in CHECKED_FRAMES:
+            linear, angular = icub.frame_velocity(frame)[:3], icub.frame_velocity(frame)[3:]
+            classical = icub.frame_drift(frame)
+            spatial = icub.frame_spatial_drift(frame)
+            np.testing.assert_allclose(spatial[:3], classical[:3] - np.cross(angular, linear),
+                                       atol=1e-10 * (1 + np.abs(classical).max()))
+            np.testing.assert_allclose(spatial[3:], classical[3:], atol=1e-12)
+
+
+def test_mass_matrix_inverse_is_the_inverse_of_the_mass_matrix(icub, rng):
+    for _ in range(N_CONFIGURATIONS):
+        icub.update(random_configuration(icub, rng), rng.normal(size=icub.nv))
+        inverse = icub.mass_matrix_inverse
+        np.testing.assert_array_equal(inverse, inverse.T)
+        np.testing.assert_allclose(inverse, np.linalg.inv(icub.mass_matrix), rtol=0,
+                                   atol=1e-10 * np.abs(inverse).max())
+
+
 def test_com_jacobian_equals_finite_differences(icub, rng):
     for _ in range(N_CONFIGURATIONS):
         q = random_configuration(icub, rng)

@@ -41,7 +41,7 @@ def check_vector(name: str, value: np.ndarray, size: int) -> np.ndarray:
     array = np.asarray(value, dtype=float)
     if array.shape != (size,):
         raise DimensionError(f"{name} must have shape ({size},), got {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         bad = np.flatnonzero(~np.isfinite(array)).tolist()
         raise NonFiniteError(f"{name} has non-finite entries at indices {bad}")
     return array
@@ -106,6 +106,10 @@ class RobotModel:
         # scratch data for the computations that must not overwrite ``data`` (kept across updates)
         self._coriolis_data = model.createData()
         self._com_drift_data = model.createData()
+        self._inverse_data = model.createData()
+        lower = np.tril_indices(model.nv, -1)
+        self._lower_entries = np.ravel_multi_index(lower, (model.nv, model.nv))
+        self._mirrored_entries = np.ravel_multi_index(lower[::-1], (model.nv, model.nv))
 
     # --- construction ------------------------------------------------------------------
 
@@ -273,7 +277,7 @@ class RobotModel:
         """
         q = check_vector("q", q, self.nq)
         v = check_vector("v", v, self.nv)
-        if self._updated and np.array_equal(q, self._q) and np.array_equal(v, self._v):
+        if self._updated and (q == self._q).all() and (v == self._v).all():
             return  # same state: the simulator and a controller sharing this model pay once
         self._q = q.copy()
         self._v = v.copy()
@@ -341,6 +345,21 @@ class RobotModel:
             lambda: pin.getFrameClassicalAcceleration(self.model, self.data, fid, reference).vector,
         )
 
+    def frame_spatial_drift(self, name: str,
+                            frame: ReferenceFrame = "local_world_aligned") -> np.ndarray:
+        """Spatial acceleration of frame ``name`` at q̈ = 0 [m/s², rad/s²], shape (6,).
+
+        Its linear part is the classical drift minus ω × v (Pinocchio's frame
+        acceleration): the acceleration of the body's material point at the frame
+        origin seen as a spatial vector, J̇ q̇ of the spatial Jacobian's time derivative.
+        """
+        reference = _REFERENCE_FRAMES[frame]
+        fid = self.frame_id(name)
+        return self._cached(
+            ("dJv spatial", fid, frame),
+            lambda: pin.getFrameAcceleration(self.model, self.data, fid, reference).vector,
+        )
+
     # --- centre of mass ----------------------------------------------------------------
 
     def com(self) -> np.ndarray:
@@ -374,8 +393,11 @@ class RobotModel:
         """Joint-space inertia M(q), symmetric, shape (nv, nv)."""
 
         def compute() -> np.ndarray:
-            upper = np.triu(self.data.M)
-            return upper + np.triu(upper, 1).T
+            # computeAllTerms fills the upper triangle only: mirror it onto the lower one
+            mass = self.data.M.copy()
+            flat = mass.reshape(-1)
+            flat[self._lower_entries] = flat[self._mirrored_entries]
+            return mass
 
         return self._cached("M", compute)
 
@@ -405,9 +427,12 @@ class RobotModel:
         """M⁻¹, shape (nv, nv)."""
 
         def compute() -> np.ndarray:
-            factor = np.linalg.cholesky(self.mass_matrix)
-            inverse_factor = np.linalg.solve(factor, np.eye(self.nv))
-            return inverse_factor.T @ inverse_factor
+            # Pinocchio's O(nv²) recursion (on scratch data), upper triangle mirrored
+            scratch = self._inverse_data
+            inverse = pin.computeMinverse(self.model, scratch, self._q).copy()
+            flat = inverse.reshape(-1)
+            flat[self._lower_entries] = flat[self._mirrored_entries]
+            return inverse
 
         return self._cached("Minv", compute)
 
