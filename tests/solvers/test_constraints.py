@@ -94,3 +94,16 @@ def test_variables_with_equal_bounds_become_equalities():
     assert fixed.violation(x) == block.violation(x) == pytest.approx(0.0, abs=1e-15)
     free = Constraints(2, lb=np.zeros(2), ub=np.ones(2))
     assert free.with_fixed_variables_as_equalities() is free
+
+
+def test_other_equalities_keep_the_rest_of_the_block_and_are_checked(rng):
+    block = Constraints(3, A=np.eye(3)[:1], b=[1.0], G=np.ones((1, 3)), h=[2.0],
+                        lb=np.full(3, -1.0), ub=np.full(3, 4.0), name="box")
+    other = block.with_equalities(np.eye(3)[1:], np.array([0.5, 0.25]))
+    assert other.n_eq == 2 and other.name == "box" and other.G is block.G
+    np.testing.assert_array_equal(other.lb, block.lb)
+    assert block.with_equalities(None, None).A is None
+    with pytest.raises(DimensionError):
+        block.with_equalities(np.eye(3)[1:], np.zeros(3))
+    with pytest.raises(NonFiniteError):
+        block.with_equalities(np.full((1, 3), np.nan), np.zeros(1))

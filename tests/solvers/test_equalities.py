@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbc.solvers import RowSpace, independent_equalities
+from wbc.solvers import RowSpace, equality_manifold, independent_equalities
 
 
 def test_duplicates_combinations_and_zero_rows_are_dropped(rng):
@@ -84,3 +84,22 @@ def test_inconsistency_is_the_mismatch_of_the_combined_targets(rng):
                                                   else 0.25, rel=1e-9)
     b[3] = 0.5  # 0 · x = 0.5
     assert independent_equalities(A, b).inconsistency >= 0.5
+
+
+def test_the_manifold_of_the_kept_rows_comes_from_the_same_factorisation(rng):
+    """equality_manifold: the rows independent_equalities keeps, x_A least norm, Z = null(A)."""
+    n = 9
+    base = rng.normal(size=(4, n))
+    A = np.vstack([base, base[2] - 3.0 * base[0], np.zeros(n), 2.0 * base[1]])
+    x = rng.normal(size=n)
+    b = A @ x
+    reduced, particular, null = equality_manifold(A, b)
+    expected = independent_equalities(A, b)
+    np.testing.assert_array_equal(reduced.A, expected.A)
+    assert reduced.dropped == expected.dropped == 3
+    assert abs(reduced.inconsistency - expected.inconsistency) < 1e-12
+    np.testing.assert_allclose(A @ particular, b, atol=1e-12 * np.abs(b).max())
+    np.testing.assert_allclose(particular, np.linalg.pinv(A) @ b, atol=1e-12)  # least norm
+    assert null.shape == (n, n - 4)
+    np.testing.assert_allclose(null.T @ null, np.eye(n - 4), atol=1e-13)
+    assert np.abs(A @ null).max() < 1e-12 * np.abs(A).max()

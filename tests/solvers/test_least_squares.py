@@ -92,3 +92,42 @@ def test_a_row_fixed_by_the_equalities_is_checked_not_passed_on():
         qp = state_least_squares(rows, targets, 1e-7, block, 1e-9)
         assert qp.G.shape == (4, 2)  # the two bounds of x0 are constant on the manifold
         assert qp.constant_violation == violation
+
+
+def test_the_qr_statement_is_the_svd_one_up_to_a_rotation_of_the_task_coordinates(rng):
+    """Same origin, same flat subspace, same cost over x (the default "qr" against "svd")."""
+    objectives, constraints = contact_shaped_problem(rng)
+    reduced = independent_equalities(constraints.A, constraints.b)
+    block = Constraints(constraints.n, A=reduced.A, b=reduced.b, G=constraints.G,
+                        h=constraints.h, lb=constraints.lb, ub=constraints.ub)
+    rows, targets = weighted_rows(objectives, constraints.n)
+    qr = state_least_squares(rows, targets, 1e-3, block, 1e-9, method="qr")
+    svd = state_least_squares(rows, targets, 1e-3, block, 1e-9, method="svd")
+    assert qr.task_factor is not None and svd.task_factor is None
+    np.testing.assert_allclose(qr.origin, svd.origin, rtol=0, atol=1e-12 * np.abs(svd.origin).max())
+    assert qr.flat.sum() == svd.flat.sum() > 0
+    angles = np.linalg.svd(qr.basis[:, qr.flat].T @ svd.basis[:, svd.flat], compute_uv=False)
+    assert angles.min() > 1 - 1e-10
+    for _ in range(3):  # a point of the manifold has the same stage-1 cost in both
+        x = qr.point(rng.normal(size=qr.size))
+        u_qr, u_svd = qr.coordinates(x), svd.coordinates(x)
+        curvature_qr = np.where(qr.flat, 1e-6, 1.0)
+        curvature_svd = np.where(svd.flat, 1e-6, 1.0)
+        assert abs(u_qr @ (curvature_qr * u_qr) - u_svd @ (curvature_svd * u_svd)) < 1e-9 * (
+            1.0 + u_svd @ u_svd)
+    np.testing.assert_allclose(qr.G @ qr.coordinates(x) - qr.h, svd.G @ svd.coordinates(x) - svd.h,
+                               atol=1e-10 * max(1.0, np.abs(x).max()))
+
+
+def test_deferred_rows_are_the_rows_stated_at_once(rng):
+    objectives, constraints = contact_shaped_problem(rng)
+    qp, block = _stated(objectives, constraints)
+    rows, targets = weighted_rows(objectives, constraints.n)
+    deferred = state_least_squares(rows, targets, 1e-7, block, 1e-9, defer_rows=True)
+    assert qp.rows_stated and not deferred.rows_stated and deferred.G is None
+    stated = deferred.with_rows()
+    assert stated.rows_stated and stated.with_rows() is stated
+    np.testing.assert_allclose(stated.origin, qp.origin, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(stated.G, qp.G, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(stated.h, qp.h, rtol=0, atol=1e-12)
+    assert stated.constant_violation == qp.constant_violation

@@ -132,3 +132,28 @@ def test_the_tolerance_shrinks_with_the_data_when_the_optimum_is_far_outside():
     solution = WeightedStrategy().solve([[Objective(np.eye(2), np.array([100.0, 0.0]))]],
                                         constraints, settings)
     np.testing.assert_allclose(solution.x, [1.0, 0.0], rtol=0, atol=1e-8)
+
+
+def test_an_origin_inside_every_row_is_returned_without_a_backend(monkeypatch, rng):
+    """The unconstrained optimum on the equalities meets the bounds: no QP is solved."""
+    def unreachable(*args, **kwargs):
+        raise AssertionError("no stage may run")
+
+    objectives, given = contact_shaped_problem(rng)
+    reduced = independent_equalities(given.A, given.b)
+    constraints = Constraints(given.n, A=reduced.A, b=reduced.b, lb=given.lb, ub=given.ub)
+    rows, targets = weighted_rows(objectives, given.n)
+    settings = SolverSettings("daqp", tolerance=1e-10)
+    stated = state_least_squares(rows, targets, 1e-7, constraints, 1e-9)
+    first = two_stage_module.solve_checked_qp(stated.first_stage(settings.tolerance), settings)
+    assert first.success  # what the backend finds: u = 0 up to its tolerance
+    reference = stated.point(first.x)
+    monkeypatch.setattr(two_stage_module, "solve_checked_qp", unreachable)
+    for defer in (True, False):
+        qp = state_least_squares(rows, targets, 1e-7, constraints, 1e-9, defer_rows=defer)
+        solution = solve_least_squares(qp, settings)
+        assert solution.success and solution.iterations == 0
+        assert two_stage_module.UNCONSTRAINED_OPTIMUM in solution.status
+        np.testing.assert_array_equal(solution.x, qp.origin)
+        np.testing.assert_allclose(solution.x, reference, rtol=0,
+                                   atol=1e-9 * np.abs(reference).max())

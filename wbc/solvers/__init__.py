@@ -22,12 +22,19 @@ from wbc.solvers.build import DEFAULT_REGULARIZATION, build_qp
 from wbc.solvers.constraints import Constraints
 from wbc.solvers.equalities import (
     DEFAULT_RANK_TOLERANCE,
+    EqualityManifold,
     IndependentEqualities,
     RowSpace,
+    equality_manifold,
     independent_equalities,
 )
 from wbc.solvers.hierarchical import HierarchicalStrategy
-from wbc.solvers.least_squares import LeastSquaresQP, state_least_squares
+from wbc.solvers.least_squares import (
+    LeastSquaresQP,
+    TaskCoordinates,
+    state_least_squares,
+    task_coordinates,
+)
 from wbc.solvers.objective import Objective
 from wbc.solvers import observers
 from wbc.solvers.observers import observe_qps
@@ -43,6 +50,7 @@ __all__ = [
     "Constraints",
     "DEFAULT_RANK_TOLERANCE",
     "DEFAULT_REGULARIZATION",
+    "EqualityManifold",
     "HierarchicalStrategy",
     "IndependentEqualities",
     "LeastSquaresQP",
@@ -54,14 +62,17 @@ __all__ = [
     "Solution",
     "SolverSettings",
     "TOLERANCE_OPTIONS",
+    "TaskCoordinates",
     "UnknownBackendError",
     "WARM_START_BACKENDS",
     "WeightedStrategy",
     "available_backends",
     "build_qp",
+    "equality_manifold",
     "independent_equalities",
     "observe_qps",
     "solve_least_squares",
     "solve_qp",
     "state_least_squares",
+    "task_coordinates",
 ]

@@ -88,6 +88,20 @@ class Constraints:
             worst = max(worst, float(np.max(x - self.ub, initial=0.0)))
         return worst
 
+    def with_equalities(self, A: np.ndarray | None, b: np.ndarray | None) -> Constraints:
+        """The same block with the equalities A x = b instead (only they are checked again)."""
+        if (A is None) != (b is None):
+            raise QPError(f"{self.label}: A and b must be given together")
+        if A is not None:
+            A = as_matrix(A, self.label, "A", self.n)
+            b = as_vector(b, self.label, "b", A.shape[0])
+        other = object.__new__(Constraints)
+        for name in ("n", "G", "h", "lb", "ub", "name"):
+            object.__setattr__(other, name, getattr(self, name))
+        object.__setattr__(other, "A", A)
+        object.__setattr__(other, "b", b)
+        return other
+
     def with_fixed_variables_as_equalities(self) -> Constraints:
         """The same set, with each variable whose bounds coincide (lb_j = ub_j) an equality.
 

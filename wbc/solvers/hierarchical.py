@@ -92,11 +92,10 @@ class HierarchicalStrategy(Strategy):
                     equality_rows=equalities.shape[0], dropped_rows=0))
                 continue
             rows, targets = weighted_rows(stages[i], n)
-            block = Constraints(n, A=equalities if equalities.shape[0] else None,
-                                b=rhs if equalities.shape[0] else None,
-                                G=c.G, h=c.h, lb=c.lb, ub=c.ub, name=c.name)
+            block = c.with_equalities(equalities if equalities.shape[0] else None,
+                                      rhs if equalities.shape[0] else None)
             qp = state_least_squares(rows, targets, self.regularization, block,
-                                     self.rank_tolerance)
+                                     self.rank_tolerance, defer_rows=True)
             result = solve_least_squares(qp, settings, self._initial_guess(i, n, settings))
             statistics.append(LevelStatistics(
                 level=i, success=result.success, status=result.status,

@@ -18,6 +18,10 @@ the task part. Its rows are relaxed to contain stage 1's point and by ε · max(
 the accuracy to which ε accepts a residual anyway, so that a feasible set pinched by the
 tasks (a contact point at the apex of its friction cone) keeps an interior.
 
+When u = 0 (the minimiser on the equalities) satisfies every row, it solves both stages
+exactly and no backend is called: an active-set backend would stop there at its first
+iteration, an interior-point one would only approach it.
+
 If stage 2 fails, stage 1's point is returned (it solves the QP to the backend's
 tolerance) and the status says so. With ω0 = 0 the QP is only semidefinite: stage 2
 picks the least-norm solution, the limit ω0 → 0.
@@ -36,6 +40,10 @@ from wbc.solvers.solution import Solution
 from wbc.solvers.solve import solve_checked_qp
 
 
+UNCONSTRAINED_OPTIMUM = "the unconstrained optimum meets every row"
+"""Status of a QP whose minimiser on the equalities already satisfies its inequalities."""
+
+
 def _failure(settings: SolverSettings, status: str, first: Solution | None = None) -> Solution:
     return Solution(x=None, success=False, status=status, primal_residual=np.inf,
                     dual_residual=None, objective=None,
@@ -51,6 +59,30 @@ def _magnitude(constraints: Constraints, x: np.ndarray) -> float:
         if matrix is not None and matrix.shape[0]:
             scale = max(scale, float(np.abs(matrix @ x).max()), float(np.abs(vector).max()))
     return scale
+
+
+def _check_point(constraints: Constraints, x: np.ndarray) -> tuple[float, float, bool]:
+    """(violation, magnitude, inside): ``Constraints.violation``, :func:`_magnitude` and
+    whether every inequality and bound holds exactly at ``x``, with one product per block."""
+    violation, inside = 0.0, True
+    scale = float(np.abs(x).max(initial=0.0))
+    if constraints.A is not None and constraints.A.shape[0]:
+        Ax = constraints.A @ x
+        violation = float(np.abs(Ax - constraints.b).max())
+        scale = max(scale, float(np.abs(Ax).max()), float(np.abs(constraints.b).max()))
+    if constraints.G is not None and constraints.G.shape[0]:
+        Gx = constraints.G @ x
+        excess = float((Gx - constraints.h).max())
+        inside = excess <= 0.0
+        violation = max(violation, excess)
+        scale = max(scale, float(np.abs(Gx).max()), float(np.abs(constraints.h).max()))
+    for excess in ((constraints.lb - x) if constraints.lb is not None else None,
+                   (x - constraints.ub) if constraints.ub is not None else None):
+        if excess is not None:
+            worst = float(excess.max(initial=-np.inf))
+            inside = inside and worst <= 0.0
+            violation = max(violation, worst)
+    return violation, scale, inside
 
 
 def _data_magnitude(constraints: Constraints) -> float:
@@ -103,17 +135,34 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
         if crossed.size:
             return _failure(settings, f"infeasible: lb > ub for variables "
                                       f"{crossed[:10].tolist()}")
+    if not qp.rows_stated:
+        violation, magnitude, inside = _check_point(constraints, qp.origin)
+        if inside:  # u = 0 solves both stages (see below): the rows over u are not needed
+            threshold = settings.primal_threshold(magnitude)
+            if violation > threshold:
+                return dataclasses.replace(
+                    _failure(settings, f"{UNCONSTRAINED_OPTIMUM}, but the constraint "
+                                       f"violation {violation:.3g} exceeds {threshold:.3g}"),
+                    primal_residual=violation)
+            x = qp.origin.copy()
+            return Solution(x=x, success=True, status=f"{UNCONSTRAINED_OPTIMUM}; no backend called",
+                            primal_residual=violation, dual_residual=None, objective=qp.cost(x),
+                            solve_time=0.0, backend=settings.backend, iterations=0)
+        qp = qp.with_rows()
     threshold = settings.primal_threshold(_magnitude(constraints, qp.origin))
     if qp.constant_violation > threshold:
         return _failure(settings, f"infeasible: a constraint row is constant where the "
                                   f"equalities hold, and violated there by "
                                   f"{qp.constant_violation:.3g}")
-    if qp.size == 0:
-        x = qp.origin
-        first = Solution(x=x, success=True, status="determined by the equalities",
-                         primal_residual=0.0, dual_residual=None, objective=None,
-                         solve_time=0.0, backend=settings.backend, iterations=0)
-        u = np.zeros(0)
+    if qp.size == 0 or qp.h.min(initial=np.inf) >= 0.0:
+        # u = 0 meets every row: it solves stage 1 (its unconstrained minimiser) and
+        # stage 2 (u_F = 0 is the least norm), so no backend is needed
+        status = ("determined by the equalities" if qp.size == 0 else
+                  f"{UNCONSTRAINED_OPTIMUM}; no backend called")
+        first = Solution(x=qp.origin, success=True, status=status, primal_residual=0.0,
+                         dual_residual=None, objective=None, solve_time=0.0,
+                         backend=settings.backend, iterations=0)
+        u = None
     else:
         guess = None
         if initvals is not None and settings.uses_warm_start:
@@ -125,7 +174,7 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
             return dataclasses.replace(first, x=None, primal_residual=np.inf, objective=None)
         u = first.x.copy()
     status, iterations, solve_time = first.status, first.iterations, first.solve_time
-    if qp.size:
+    if u is not None:
         relaxation = settings.tolerance
         refinement = qp.second_stage(u, relaxation)
         if refinement is not None:
@@ -140,7 +189,7 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
                 status = f"{status}; flat directions not refined ({second.status})"
         elif qp.flat.any():
             u[qp.flat] = 0.0  # no row involves them: the least-norm choice is exact
-    x = qp.point(u)
+    x = qp.origin.copy() if u is None else qp.point(u)
     residual = constraints.violation(x)
     threshold = settings.primal_threshold(_magnitude(constraints, x))
     if residual > threshold:

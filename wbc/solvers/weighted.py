@@ -6,7 +6,7 @@ import dataclasses
 
 from wbc.solvers.build import weighted_rows
 from wbc.solvers.constraints import Constraints
-from wbc.solvers.equalities import independent_equalities
+from wbc.solvers.equalities import equality_manifold
 from wbc.solvers.least_squares import state_least_squares
 from wbc.solvers.settings import SolverSettings
 from wbc.solvers.solution import LevelStatistics, Solution
@@ -42,29 +42,30 @@ class WeightedStrategy(Strategy):
         rows, targets = weighted_rows([o for level in checked for o in level], n)
         c = constraints if constraints is not None else Constraints(n)
         fixed = c.with_fixed_variables_as_equalities()
-        reduced_block, dropped = fixed, 0
+        reduced_block, dropped, manifold = fixed, 0, None
         if fixed.A is not None:
-            reduced = independent_equalities(fixed.A, fixed.b, self.rank_tolerance)
+            reduced, particular, null = equality_manifold(fixed.A, fixed.b, self.rank_tolerance)
             failure = inconsistent_equalities(reduced, fixed, settings)
             if failure is not None:
                 return failure
+            manifold = (particular, null)
             if reduced.dropped:
                 dropped = reduced.dropped
-                reduced_block = Constraints(n, A=reduced.A, b=reduced.b, G=fixed.G,
-                                            h=fixed.h, lb=fixed.lb, ub=fixed.ub,
-                                            name=fixed.name)
+                reduced_block = fixed.with_equalities(reduced.A, reduced.b)
         qp = state_least_squares(rows, targets, self.regularization, reduced_block,
-                                 self.rank_tolerance)
+                                 self.rank_tolerance, manifold=manifold, defer_rows=True)
         result = solve_least_squares(qp, settings, self._initial_guess(0, n, settings))
+        residual = result.primal_residual
         if result.success and dropped:  # report the residual of the system as given
-            result = dataclasses.replace(result, primal_residual=c.violation(result.x))
+            residual = c.violation(result.x)
         statistics = LevelStatistics(
             level=0, success=result.success, status=result.status,
-            primal_residual=result.primal_residual, solve_time=result.solve_time,
+            primal_residual=residual, solve_time=result.solve_time,
             iterations=result.iterations, equality_rows=reduced_block.n_eq,
             dropped_rows=dropped)
         if result.success:
             self._remember(0, result.x)
         costs = level_costs(checked, result.x) if result.x is not None else ()
-        return dataclasses.replace(result, levels=(statistics,), level_costs=costs,
+        return dataclasses.replace(result, primal_residual=residual, levels=(statistics,),
+                                   level_costs=costs,
                                    failed_level=None if result.success else 0)
