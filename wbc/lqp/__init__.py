@@ -11,7 +11,13 @@ from wbc.lqp.contacts import PointContact, friction_cone_facets, friction_cone_g
 from wbc.lqp.controller import LQPController, default_settings
 from wbc.lqp.decision_vector import DecisionVector
 from wbc.lqp.dynamics import EquationOfMotion
-from wbc.lqp.formalism import ActionFormalism, Formalism, FullFormalism, make_formalism
+from wbc.lqp.formalism import (
+    ActionFormalism,
+    Formalism,
+    FullFormalism,
+    ReducedFormalism,
+    make_formalism,
+)
 from wbc.lqp.limits import JointLimits, TorqueLimits, TorqueRateLimit
 from wbc.lqp.problem import LQPProblem, ProblemBuilder
 from wbc.lqp.solution import ControlSolution
@@ -35,6 +41,7 @@ __all__ = [
     "ObstacleAvoidance",
     "PointContact",
     "ProblemBuilder",
+    "ReducedFormalism",
     "TorqueLimits",
     "TorqueRateLimit",
     "default_settings",

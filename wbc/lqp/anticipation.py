@@ -62,17 +62,17 @@ def upper_acceleration_bound(
     """
     gap = np.asarray(gap, dtype=float)
     rate = np.asarray(rate, dtype=float)
-    with np.errstate(invalid="ignore"):
+    unlimited = np.isinf(gap)
+    with np.errstate(divide="ignore", invalid="ignore"):  # inf − inf where there is no limit
         at_horizon = _bound_at(gap, rate, horizon)
-    if prediction == "endpoint":
-        return np.where(np.isinf(gap), np.inf, at_horizon)
-    step = min(step, horizon)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        critical = np.where(rate > 0.0, 2.0 * gap / np.where(rate > 0.0, rate, 1.0), horizon)
-        critical = np.clip(critical, step, horizon)
+        if prediction == "endpoint":
+            return np.where(unlimited, np.inf, at_horizon)
+        step = min(step, horizon)
+        approaching = rate > 0.0
+        critical = np.where(approaching, 2.0 * gap / np.where(approaching, rate, 1.0), horizon)
+        critical = np.minimum(np.maximum(critical, step), horizon)
         at_step = _bound_at(gap, rate, step)
-        bound = np.minimum.reduce((at_horizon, at_step, _bound_at(gap, rate, critical)))
-        # inf − inf where there is no limit: masked below
+        bound = np.minimum(np.minimum(at_horizon, at_step), _bound_at(gap, rate, critical))
         behind = np.minimum(at_horizon, np.maximum(at_step, at_horizon - recovery))
     bound = np.where(gap >= 0.0, bound, behind)
-    return np.where(np.isinf(gap), np.inf, bound)
+    return np.where(unlimited, np.inf, bound)

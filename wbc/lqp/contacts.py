@@ -110,10 +110,11 @@ class PointContact(Interaction):
         return model.frame_jacobian(self.frame, "local_world_aligned")[:3]
 
     def drift(self, model: RobotModel) -> np.ndarray:
-        """J̇_c q̇ [3]: spatial acceleration of the body at the point at q̈ = 0 [m/s²]."""
-        vx, vy, vz, wx, wy, wz = model.frame_velocity(self.frame, "local_world_aligned")
-        classical = model.frame_drift(self.frame, "local_world_aligned")[:3]
-        return classical - np.array((wy * vz - wz * vy, wz * vx - wx * vz, wx * vy - wy * vx))
+        """J̇_c q̇ [3]: spatial acceleration of the body at the point at q̈ = 0 [m/s²].
+
+        The classical drift minus ω × v_p (module docstring), read from the model cache.
+        """
+        return model.frame_spatial_drift(self.frame, "local_world_aligned")[:3]
 
     def equality_count(self) -> int:
         return 3 if self.closed else 0

@@ -3,8 +3,11 @@
 Each step: one model update; every active task becomes an objective and every
 constraint rows over X = [q̈, w_c, τ], mapped to the chosen formalism; the chosen
 strategy solves the QP (warm-started from the previous step); τ is read from the
-solution. Defaults are the thesis's (§3): |q̇| ≤ 5 rad/s, h1 = 0.2 s, h2 = 0.1 s,
-dt = 0.01 s, ω0 = 1e-7, torque and joint limits from the URDF.
+solution. The full formalism's QP is solved over the reduced formalism's n_action
+variables (:class:`~wbc.lqp.formalism.ReducedFormalism`: the same QP, its equation of
+motion eliminated), unless ``eliminate_dynamics=False``. Defaults are the thesis's
+(§3): |q̇| ≤ 5 rad/s, h1 = 0.2 s, h2 = 0.1 s, dt = 0.01 s, ω0 = 1e-7, torque and joint
+limits from the URDF.
 
 Fallback policy, when the QP fails (infeasible, not converged, rejected residual):
 
@@ -25,6 +28,7 @@ returned torque is always finite.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 import warnings
 from collections.abc import Mapping, Sequence
@@ -37,7 +41,7 @@ from wbc.lqp.closures import BilateralClosure
 from wbc.lqp.constraint import Constraint
 from wbc.lqp.contacts import PointContact
 from wbc.lqp.decision_vector import DecisionVector
-from wbc.lqp.formalism import make_formalism
+from wbc.lqp.formalism import ReducedFormalism, make_formalism
 from wbc.lqp.limits import (
     DEFAULT_POSITION_HORIZON,
     DEFAULT_RECOVERY_ACCELERATION,
@@ -84,7 +88,9 @@ class LQPController:
         closures: bilateral closures (:class:`BilateralClosure`).
         constraints: further constraints (e.g. :class:`ObstacleAvoidance`).
         strategy: ``"weighted"`` (Algorithm 6) or ``"hierarchical"`` (Algorithm 5).
-        formalism: ``"full"`` (variable X) or ``"action"`` (variable χ, Eqs. 2.37-2.38).
+        formalism: ``"full"`` (variable X), ``"action"`` (variable χ, Eqs. 2.37-2.38) or
+            ``"reduced"`` (the full formalism's QP over n_action variables, see
+            :class:`~wbc.lqp.formalism.ReducedFormalism`).
         settings: QP backend and tolerance; default: the fastest installed backend.
         dt: control period [s] (torque-rate limit and shortest joint-limit prediction).
         regularization: ω0 of T0 = ‖x‖².
@@ -98,6 +104,9 @@ class LQPController:
         torque_limits: τ_max override ({joint: value} or scalar); default the URDF's.
         torque_rate_limit: τ̇_max [N·m/s] (scalar or {joint: value}) for Eq. 2.49, or None.
         name: controller name.
+        eliminate_dynamics: with the full formalism, solve its QP in the reduced formalism
+            (the same QP without the nv rows of the equation of motion, several times
+            cheaper); :meth:`build_problem` and the solution stay over X.
     """
 
     def __init__(
@@ -124,6 +133,7 @@ class LQPController:
         torque_limits=None,
         torque_rate_limit=None,
         name: str = "lqp",
+        eliminate_dynamics: bool = True,
     ) -> None:
         if strategy not in STRATEGIES:
             raise ConfigError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
@@ -170,8 +180,12 @@ class LQPController:
             self.torque_rate_limit = TorqueRateLimit(rate_limit=torque_rate_limit, step=dt)
             limits.append(self.torque_rate_limit)
         self.formalism = make_formalism(formalism, self.layout)
-        self.builder = ProblemBuilder(
-            model, self.layout, [*contacts, *closures, *limits, *constraints], self.formalism)
+        physical = [*contacts, *closures, *limits, *constraints]
+        self.builder = ProblemBuilder(model, self.layout, physical, self.formalism)
+        self._solved_builder = self.builder
+        if eliminate_dynamics and self.formalism.name == "full":
+            self._solved_builder = ProblemBuilder(model, self.layout, physical,
+                                                  ReducedFormalism(self.layout))
         self.torque_limits: TorqueLimits = limits[0]  # bound by the builder
         for task in self.tasks.values():
             task.bind_layout(self.layout)
@@ -243,20 +257,27 @@ class LQPController:
         updated = clock()
         if self.torque_rate_limit is not None:
             self.torque_rate_limit.set_previous_torque(self._previous_torque)
-        problem = self.build_problem(t)
+        builder = self._solved_builder
+        problem = builder.build(list(self.tasks.values()), t, self.strategy_name)
         built = clock()
         qp = self.strategy.solve(problem.levels, problem.constraints, self.settings)
         solved = clock()
-        sizes = dict(
-            n_variables=problem.size,
-            n_equalities=problem.constraints.n_eq,
-            n_inequalities=problem.constraints.n_ineq,
-        )
+        if builder is self.builder:
+            sizes = dict(n_variables=problem.size, n_equalities=problem.constraints.n_eq,
+                         n_inequalities=problem.constraints.n_ineq)
+        else:  # the full formalism's QP, solved in the reduced one
+            n_eq, n_in = builder.row_counts
+            sizes = dict(n_variables=self.layout.size, n_equalities=self.model.nv + n_eq,
+                         n_inequalities=n_in)
         times = dict(update_time=updated - start, build_time=built - updated,
                      solve_time=solved - built)
         self.step_count += 1
-        x = problem.recover(qp.x) if qp.success and qp.x is not None else None
-        if x is not None and np.all(np.isfinite(x)):
+        x = problem.recover(qp.x) if qp.x is not None else None
+        if x is not None and builder is not self.builder:
+            qp = dataclasses.replace(qp, x=x)  # the point over X, as the full formalism's
+        if not qp.success:
+            x = None
+        if x is not None and np.isfinite(x).all():
             acceleration, wrenches, torque = self.layout.split(x)
             applied = np.clip(torque, -self.torque_limits.tau_max, self.torque_limits.tau_max)
             self._record_measurements(x)

@@ -61,6 +61,8 @@ class DecisionVector:
         self._size = offset + self.na
         self._wrench_map = np.zeros((self.nv, self.n_action))
         self._wrench_map[:, self.n_wrench:] = model.selection.T
+        self._action_columns = [(source, self.action_wrench(name))
+                                for name, source in self._sources.items()]
 
     # --- sizes and slices ----------------------------------------------------------------
 
@@ -122,8 +124,8 @@ class DecisionVector:
 
         The returned array is reused at the next call.
         """
-        for name, source in self._sources.items():
-            self._wrench_map[:, self.action_wrench(name)] = source.jacobian(self.model).T
+        for source, columns in self._action_columns:
+            self._wrench_map[:, columns] = source.jacobian(self.model).T
         return self._wrench_map
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:

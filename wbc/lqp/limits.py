@@ -130,24 +130,30 @@ class JointLimits(Constraint):
         self.v_max = np.minimum(velocity, model.v_max[self.dofs])
         self.a_max = per_joint(self.name, "acceleration_limit", self._acceleration_option, joints,
                                np.full(len(joints), np.inf))
+        self._acceleration_limited = bool(np.isfinite(self.a_max).any())
 
     def acceleration_bounds(self, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) bounds on q̈ of the actuated DoF [rad/s²] (Eq. 2.6, merged)."""
         q = model.q[self.q_indices]
         v = model.v[self.dofs]
         options = (self.position_horizon, self.step, self.prediction, self.recovery_acceleration)
-        position_upper = upper_acceleration_bound(self.q_max - q, v, *options)
-        position_lower = -upper_acceleration_bound(q - self.q_min, -v, *options)
+        # both stops in one evaluation: the lower one is the upper one of −q
+        both = upper_acceleration_bound(np.concatenate((self.q_max - q, q - self.q_min)),
+                                        np.concatenate((v, -v)), *options)
+        count = q.size
+        position_upper, position_lower = both[:count], -both[count:]
         velocity_upper = (self.v_max - v) / self.velocity_horizon
         velocity_lower = (-self.v_max - v) / self.velocity_horizon
         lower = np.maximum(position_lower, velocity_lower)
         upper = np.minimum(position_upper, velocity_upper)
         crossed = lower > upper
-        lower[crossed], upper[crossed] = position_lower[crossed], position_upper[crossed]
-        with_acceleration_lower = np.maximum(lower, -self.a_max)
-        with_acceleration_upper = np.minimum(upper, self.a_max)
-        kept = with_acceleration_lower <= with_acceleration_upper
-        lower[kept], upper[kept] = with_acceleration_lower[kept], with_acceleration_upper[kept]
+        if crossed.any():
+            lower[crossed], upper[crossed] = position_lower[crossed], position_upper[crossed]
+        if self._acceleration_limited:
+            with_acceleration_lower = np.maximum(lower, -self.a_max)
+            with_acceleration_upper = np.minimum(upper, self.a_max)
+            kept = with_acceleration_lower <= with_acceleration_upper
+            lower[kept], upper[kept] = with_acceleration_lower[kept], with_acceleration_upper[kept]
         return lower, upper
 
     def tighten_bounds(

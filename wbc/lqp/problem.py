@@ -99,6 +99,12 @@ class ProblemBuilder:
         self._inequality_rhs = np.zeros(self._inequalities.shape[0])
         self._counts = counts
 
+    @property
+    def row_counts(self) -> tuple[int, int]:
+        """(equality, inequality) rows over X of the constraints at the last build."""
+        counts = self._counts or ()
+        return sum(c[0] for c in counts), sum(c[1] for c in counts)
+
     def constraint_rows(
         self,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -135,19 +141,39 @@ class ProblemBuilder:
         return out
 
     def build(self, tasks: Sequence[Task], t: float, strategy: str = "weighted") -> LQPProblem:
-        """The LQP of this step (``strategy`` decides how objectives are grouped in levels)."""
+        """The LQP of this step (``strategy`` decides how objectives are grouped in levels).
+
+        The rows of the constraints and of the tasks are mapped to the formalism's
+        variable in one product (the same as mapping each block).
+        """
         if strategy not in STRATEGIES:
             raise ConfigError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
-        self.formalism.prepare(self.model)
+        formalism = self.formalism
+        formalism.prepare(self.model)
         rows = self.constraint_rows()
         A, b, G, h, lower, upper = rows
-        A_x, b_x = self.formalism.map_rows(A, b)
-        G_x, h_x = self.formalism.map_rows(G, h)
-        G_bounds, h_bounds, lb, ub = self.formalism.map_bounds(lower, upper)
+        active = [task for task in tasks if task.active]
+        terms = [task.terms(self.model, self.layout, t) for task in active]
+        if formalism.is_identity:
+            A_x, b_x, G_x, h_x = A, b, G, h
+            task_rows = terms
+        else:
+            blocks = [A, G, *(matrix for matrix, _ in terms)]
+            stacked, stacked_rhs = formalism.map_rows(
+                np.vstack(blocks), np.concatenate([b, h, *(vector for _, vector in terms)]))
+            ends = np.cumsum([block.shape[0] for block in blocks])
+            pieces = [(stacked[stop - block.shape[0]:stop], stacked_rhs[stop - block.shape[0]:stop])
+                      for block, stop in zip(blocks, ends)]
+            (A_x, b_x), (G_x, h_x) = pieces[0], pieces[1]
+            task_rows = pieces[2:]
+        G_bounds, h_bounds, lb, ub = formalism.map_bounds(lower, upper)
         if G_bounds is not None:
             G_x, h_x = np.vstack((G_x, G_bounds)), np.concatenate((h_x, h_bounds))
+        fixed = formalism.fixed_equalities(lower, upper)
+        if fixed is not None:
+            A_x, b_x = np.vstack((A_x, fixed[0])), np.concatenate((b_x, fixed[1]))
         constraints = Constraints(
-            self.formalism.size,
+            formalism.size,
             A=A_x if A_x.shape[0] else None,
             b=b_x if A_x.shape[0] else None,
             G=G_x if G_x.shape[0] else None,
@@ -156,7 +182,8 @@ class ProblemBuilder:
             ub=ub,
             name="lqp",
         )
-        weighted = self.objectives(tasks, t)
+        weighted = [(task, Objective(matrix, vector, weight=task.weight_at(t), name=task.name))
+                    for task, (matrix, vector) in zip(active, task_rows)]
         if strategy == "weighted":
             levels = [[objective for _, objective in weighted]]
         else:
