@@ -38,8 +38,9 @@ def inverse_or_pseudo_inverse(matrix: np.ndarray) -> np.ndarray:
     except np.linalg.LinAlgError:
         return np.linalg.pinv(matrix)
     residual = inverse @ matrix
-    residual[np.diag_indices_from(residual)] -= 1.0
-    return inverse if np.all(np.isfinite(residual)) and np.abs(residual).max() < 1e-8 else np.linalg.pinv(matrix)
+    residual.flat[:: residual.shape[0] + 1] -= 1.0
+    # not below the bound when a residual is NaN or infinite
+    return inverse if np.abs(residual).max() < 1e-8 else np.linalg.pinv(matrix)
 
 
 class Constraint(ABC):

@@ -143,6 +143,8 @@ class SoftFingerContact(Constraint):
         self.distance = math.inf
         self.status = INACTIVE
         self._rotation = np.eye(3)
+        self._basis_normal: np.ndarray | None = None  # normal_basis(normal), kept for reuse
+        self._basis = np.eye(3)
         self._point = np.full(3, np.nan)
         self._force_world = np.zeros(3)
         self._moment = 0.0
@@ -179,7 +181,9 @@ class SoftFingerContact(Constraint):
         if not self._active:
             self._clear_force()
             return
-        rotation = normal_basis(normal)
+        if self._basis_normal is None or not (normal == self._basis_normal).all():
+            self._basis_normal, self._basis = normal, normal_basis(normal)
+        rotation = self._basis  # the same normal (a floor) gives the same basis
         jacobian = np.empty((self.rows, model.nv))
         jacobian[:3] = rotation.T @ relative
         if self.rows == 4:
