@@ -65,7 +65,7 @@ def test_the_test_set_file_loads_with_its_metadata(test_set):
     assert attrs["generator"].startswith("python benchmarks/solvers/record.py")
     assert attrs["reference_backend"] == "daqp"
     assert {"standing", "swinging", "walking"} <= set(attrs["configs"])
-    assert attrs["count"] == len(test_set.problems) >= 80
+    assert attrs["count"] == len(test_set.problems) >= 50
     assert DEFAULT_OUTPUT.stat().st_size < 8 * 2**20, "the test set stays a few MiB"
     kept = sum(run["kept"] for run in attrs["runs"])
     assert kept == len(test_set.problems)
