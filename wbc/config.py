@@ -238,7 +238,7 @@ class Avoidance(Section):
 class Controller(Section):
     """The LQP controller (chapter 2).
 
-    ``strategy``: weighted (Eq. 2.32) or hierarchical (Algorithm 6); ``formalism``:
+    ``strategy``: weighted (Algorithm 6) or hierarchical (Algorithm 5); ``formalism``:
     ``full`` (X = [q̈ w τ]) or ``action`` (χ = [w τ], Eq. 2.17). ``tolerance`` maps onto
     the backend's own tolerances; None takes the project's default for the backend.
     ``avoid_obstacles``: false leaves the ``avoidance`` pairs out of the LQP (they are
