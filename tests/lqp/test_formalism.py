@@ -68,6 +68,9 @@ def test_rows_and_bounds_over_z_are_the_full_problem_rows_at_x_of_z(moving_icub,
     expected = np.concatenate(((x - given.ub)[upper], (given.lb - x)[lower]))
     np.testing.assert_allclose(stated.G[cones:] @ z - stated.h[cones:], expected, atol=1e-9)
     assert stated.lb is None and stated.ub is None
+    # the equation of motion left out still sets the scale of the relative tolerances
+    assert given.magnitude == 0.0
+    assert stated.magnitude == np.abs(model.nonlinear_effects).max() > 1.0
     for mapped, original in zip(reduced.levels[0], full.levels[0]):
         np.testing.assert_allclose(mapped.A @ z - mapped.b, original.A @ x - original.b,
                                    atol=1e-9 * max(1.0, np.abs(original.A @ x).max()))

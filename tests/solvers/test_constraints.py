@@ -107,3 +107,16 @@ def test_other_equalities_keep_the_rest_of_the_block_and_are_checked(rng):
         block.with_equalities(np.eye(3)[1:], np.zeros(3))
     with pytest.raises(NonFiniteError):
         block.with_equalities(np.full((1, 3), np.nan), np.zeros(1))
+
+
+def test_the_magnitude_of_eliminated_data_is_kept_and_sets_the_relative_scale():
+    from wbc.solvers.two_stage import _data_magnitude
+
+    block = Constraints(2, A=np.eye(2)[:1], b=[3.0], lb=[-1.0, -1.0], ub=[1.0, 1.0],
+                        magnitude=278.0)
+    assert block.with_equalities(None, None).magnitude == 278.0
+    assert block.with_fixed_variables_as_equalities().magnitude == 278.0
+    assert Constraints.stack([block, Constraints(2)]).magnitude == 278.0
+    assert _data_magnitude(block) == 278.0 and _data_magnitude(Constraints(2, b=None)) == 1.0
+    with pytest.raises(QPError, match="magnitude"):
+        Constraints(2, magnitude=-1.0)

@@ -54,6 +54,14 @@ class Formalism(ABC):
     def prepare(self, model: RobotModel) -> None:
         """Compute the map for the model's last update."""
 
+    def eliminated_magnitude(self, model: RobotModel) -> float:
+        """Size of the rows the formalism leaves out as the full formalism states them, 0 if none.
+
+        The reduced formalism drops the equation of motion, whose right-hand side sets the
+        scale of the full QP's relative tolerances; the strategies keep measuring against it.
+        """
+        return 0.0
+
     def fixed_equalities(
         self, lower: np.ndarray, upper: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray] | None:
@@ -197,6 +205,10 @@ class ReducedFormalism(Formalism):
 
     def map_rows(self, matrix, vector):
         return matrix @ self.basis, vector - matrix @ self.offset
+
+    def eliminated_magnitude(self, model: RobotModel) -> float:
+        """‖n − g‖∞, the right-hand side of the equation of motion's rows (Eq. 2.1)."""
+        return float(np.abs(model.nonlinear_effects).max(initial=0.0))
 
     def map_bounds(self, lower, upper):
         free = lower != upper

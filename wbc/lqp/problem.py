@@ -181,6 +181,7 @@ class ProblemBuilder:
             lb=lb,
             ub=ub,
             name="lqp",
+            magnitude=formalism.eliminated_magnitude(self.model),
         )
         weighted = [(task, Objective(matrix, vector, weight=task.weight_at(t), name=task.name))
                     for task, (matrix, vector) in zip(active, task_rows)]

@@ -26,6 +26,9 @@ class Constraints:
         G: inequality matrix [(m, n)]; h: [(m,)].
         lb, ub: bounds on x [(n,)].
         name: label of the block in error messages (e.g. ``"contact l_sole"``).
+        magnitude: size of data this block was reduced from but no longer holds (e.g.
+            eliminated equality rows) [units of the rows]; the relative criteria of the
+            strategies measure residuals against at least it (default 0).
     """
 
     n: int
@@ -36,9 +39,14 @@ class Constraints:
     lb: np.ndarray | None = None
     ub: np.ndarray | None = None
     name: str = ""
+    magnitude: float = 0.0
 
     def __post_init__(self) -> None:
         owner = self.label
+        magnitude = float(self.magnitude)
+        if not (np.isfinite(magnitude) and magnitude >= 0.0):
+            raise QPError(f"{owner}: magnitude must be finite and ≥ 0, got {self.magnitude!r}")
+        object.__setattr__(self, "magnitude", magnitude)
         if isinstance(self.n, bool) or not isinstance(self.n, (int, np.integer)) or self.n < 1:
             raise QPError(f"{owner}: n must be a positive integer, got {self.n!r}")
         n = int(self.n)
@@ -96,7 +104,7 @@ class Constraints:
             A = as_matrix(A, self.label, "A", self.n)
             b = as_vector(b, self.label, "b", A.shape[0])
         other = object.__new__(Constraints)
-        for name in ("n", "G", "h", "lb", "ub", "name"):
+        for name in ("n", "G", "h", "lb", "ub", "name", "magnitude"):
             object.__setattr__(other, name, getattr(self, name))
         object.__setattr__(other, "A", A)
         object.__setattr__(other, "b", b)
@@ -123,7 +131,7 @@ class Constraints:
             self.n,
             A=rows if self.A is None else np.vstack((self.A, rows)),
             b=values if self.b is None else np.concatenate((self.b, values)),
-            G=self.G, h=self.h, lb=lb, ub=ub, name=self.name)
+            G=self.G, h=self.h, lb=lb, ub=ub, name=self.name, magnitude=self.magnitude)
 
     @classmethod
     def stack(cls, blocks: Sequence[Constraints], n: int | None = None,
@@ -161,4 +169,5 @@ class Constraints:
             lb=np.max(with_lb, axis=0) if with_lb else None,
             ub=np.min(with_ub, axis=0) if with_ub else None,
             name=name,
+            magnitude=max(block.magnitude for block in blocks),
         )

@@ -53,8 +53,8 @@ def _failure(settings: SolverSettings, status: str, first: Solution | None = Non
 
 
 def _magnitude(constraints: Constraints, x: np.ndarray) -> float:
-    """max(‖x‖∞, ‖b‖∞, ‖A x‖∞, ‖h‖∞, ‖G x‖∞): the scale of the primal residual."""
-    scale = float(np.abs(x).max(initial=0.0))
+    """max(‖x‖∞, ‖b‖∞, ‖A x‖∞, ‖h‖∞, ‖G x‖∞, magnitude): the scale of the primal residual."""
+    scale = max(float(np.abs(x).max(initial=0.0)), constraints.magnitude)
     for matrix, vector in ((constraints.A, constraints.b), (constraints.G, constraints.h)):
         if matrix is not None and matrix.shape[0]:
             scale = max(scale, float(np.abs(matrix @ x).max()), float(np.abs(vector).max()))
@@ -65,7 +65,7 @@ def _check_point(constraints: Constraints, x: np.ndarray) -> tuple[float, float,
     """(violation, magnitude, inside): ``Constraints.violation``, :func:`_magnitude` and
     whether every inequality and bound holds exactly at ``x``, with one product per block."""
     violation, inside = 0.0, True
-    scale = float(np.abs(x).max(initial=0.0))
+    scale = max(float(np.abs(x).max(initial=0.0)), constraints.magnitude)
     if constraints.A is not None and constraints.A.shape[0]:
         Ax = constraints.A @ x
         violation = float(np.abs(Ax - constraints.b).max())
@@ -86,8 +86,8 @@ def _check_point(constraints: Constraints, x: np.ndarray) -> tuple[float, float,
 
 
 def _data_magnitude(constraints: Constraints) -> float:
-    """max(1, ‖b‖∞, ‖h‖∞, finite |lb|, |ub|): the size of the constraint data as given."""
-    magnitude = 1.0
+    """max(1, ‖b‖∞, ‖h‖∞, finite |lb|, |ub|, magnitude): the size of the data as given."""
+    magnitude = max(1.0, constraints.magnitude)
     for vector in (constraints.b, constraints.h, constraints.lb, constraints.ub):
         if vector is not None and vector.size:
             finite = vector[np.isfinite(vector)]
