@@ -29,18 +29,12 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from wbc.solvers import FINEST_TOLERANCE
+
 REFERENCE_BACKEND = "daqp"
 CONFIGS: tuple[str, ...] = ("standing", "walking")
-#: Tolerance of each backend in the loop: the table of ``tests/lqp/conftest.py``.
-TOLERANCE = {
-    "clarabel": 1e-10,
-    "cvxopt": 1e-10,
-    "daqp": 1e-10,
-    "osqp": 1e-9,
-    "piqp": 1e-10,
-    "proxqp": 1e-10,
-    "quadprog": 1e-10,
-}
+#: Tolerance of each backend in the loop: the finest it reaches reliably.
+TOLERANCE = FINEST_TOLERANCE
 
 
 @dataclass(frozen=True)

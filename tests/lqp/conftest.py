@@ -9,20 +9,12 @@ from tests.serial_arm import serial_arm
 from wbc.lqp import PointContact
 from wbc.model import RobotModel
 from wbc.model.icub import FOOT_CONTACTS, root_on_floor
-from wbc.solvers import SolverSettings, available_backends
+from wbc.solvers import FINEST_TOLERANCE, SolverSettings, available_backends
 
 BACKENDS = available_backends()
 
 #: Solver tolerance used by the tests, per backend (ADMM stalls below 1e-9 on the iCub).
-TOLERANCE = {
-    "clarabel": 1e-10,
-    "cvxopt": 1e-10,
-    "daqp": 1e-10,
-    "osqp": 1e-9,
-    "piqp": 1e-10,
-    "proxqp": 1e-10,
-    "quadprog": 1e-10,
-}
+TOLERANCE = dict(FINEST_TOLERANCE)
 
 FOOT_POINTS: tuple[str, ...] = (*FOOT_CONTACTS["l_sole"], *FOOT_CONTACTS["r_sole"])
 #: Standing posture within the joint limits (the neutral elbow is below its limit).

@@ -12,6 +12,7 @@ This package knows nothing of robots: a level is a list of :class:`Objective`
 from wbc.exceptions import QPError, UnknownBackendError
 from wbc.solvers.backends import (
     BACKENDS,
+    FINEST_TOLERANCE,
     SUPPORTED_BACKENDS,
     TOLERANCE_OPTIONS,
     WARM_START_BACKENDS,
@@ -47,6 +48,7 @@ from wbc.solvers.weighted import WeightedStrategy
 __all__ = [
     "BACKENDS",
     "BackendProfile",
+    "FINEST_TOLERANCE",
     "Constraints",
     "DEFAULT_RANK_TOLERANCE",
     "DEFAULT_REGULARIZATION",

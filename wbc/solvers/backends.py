@@ -155,6 +155,11 @@ BACKENDS: Mapping[str, BackendProfile] = MappingProxyType({
 })
 """Supported backends by qpsolvers keyword."""
 
+#: The finest tolerance ε each backend reaches reliably on whole-body QPs: osqp's ADMM
+#: stalls below 1e-9 on the iCub; the others reach 1e-10 (tests and benchmarks use it).
+FINEST_TOLERANCE: Mapping[str, float] = MappingProxyType(
+    {name: 1e-9 if name == "osqp" else 1e-10 for name in BACKENDS})
+
 SUPPORTED_BACKENDS: tuple[str, ...] = tuple(sorted(BACKENDS))
 """Backends whose tolerances wbc knows how to set."""
 
