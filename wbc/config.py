@@ -76,12 +76,17 @@ class Robot(Section):
 
 class Geometry(Section):
     """What an object looks like and collides with: a box of edge lengths ``size``,
-    a cylinder (``radius``, ``length`` along z) or a sphere (``radius``)."""
+    a cylinder (``radius``, ``length`` along z) or a sphere (``radius``).
+
+    ``frame``: one of the object's ``frames`` on which the geometry, and the mass, are
+    centred (default: the body frame, at the joint): a door's panel beside its hinge.
+    """
 
     kind: Literal["box", "cylinder", "sphere"] = "box"
     size: Annotated[list[Positive], Field(min_length=3, max_length=3)] | None = None
     radius: Positive | None = None
     length: Positive | None = None
+    frame: Name | None = None
 
     @model_validator(mode="after")
     def _dimensions(self) -> Geometry:
@@ -137,6 +142,9 @@ class SceneObjectConfig(Section):
             raise ValueError("'drive' needs a revolute or prismatic joint")
         if self.joint in ("revolute", "prismatic") and not any(self.axis):
             raise ValueError("'axis' must not be zero")
+        if self.geometry.frame is not None and self.geometry.frame not in self.frames:
+            raise ValueError(f"geometry.frame {self.geometry.frame!r} must be one of the "
+                             f"object's frames {sorted(self.frames)}")
         return self
 
 

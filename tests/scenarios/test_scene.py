@@ -1,4 +1,4 @@
-"""The simulated world of a config (wbc.scenarios.scene): object drives."""
+"""The simulated world of a config (wbc.scenarios.scene): object drives, geometry frames."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import pytest
 
 from tests.scenarios.conftest import standing_document
 from wbc.config import parse_config
+from wbc.exceptions import ConfigError
 from wbc.scenarios import build_model, initial_configuration
 from wbc.scenarios.scene import build_world
 
@@ -48,3 +49,33 @@ def test_the_drive_follows_its_sinusoid_at_the_next_step():
     assert position == pytest.approx(0.05)
     assert velocity == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(drive.goal(0.0), (0.01, 0.04 * 2 * np.pi / 3.0))
+
+
+DOOR = {"name": "door", "joint": "revolute", "mass": 6.0, "axis": [0.0, 0.0, 1.0],
+        "geometry": {"kind": "box", "size": [0.03, 0.6, 1.0], "frame": "panel"},
+        "pose": {"position": [-0.4, 0.3, 0.5]},
+        "frames": {"panel": {"position": [0.0, -0.3, 0.0]}, "knob": {"position": [0.0, -0.5, 0.0]}}}
+
+
+def _door_scene(door=DOOR):
+    config = parse_config(standing_document(environment={"objects": [door]}, simulation={}),
+                          "door.yaml")
+    model = build_model(config)
+    return model, build_world(config, model, initial_configuration(config, model))
+
+
+def test_a_door_hangs_its_panel_beside_the_hinge():
+    model, scene = _door_scene()
+    shape = scene.shapes["door"]
+    assert shape.frame == "panel"
+    np.testing.assert_allclose(model.frame_position("panel"), [-0.4, 0.0, 0.5], atol=1e-12)
+    # the panel turns about its edge: I = m (w²/12 + (w/2)²) = m w²/3 (thin panel, w = 0.6 m)
+    dof = model.v_slice("door_joint").start
+    assert model.mass_matrix[dof, dof] == pytest.approx(6.0 * (0.6**2 + 0.03**2) / 12.0
+                                                        + 6.0 * 0.3**2, rel=1e-9)
+
+
+def test_a_geometry_frame_must_be_one_of_the_object_frames():
+    door = {**DOOR, "geometry": {**DOOR["geometry"], "frame": "pannel"}}
+    with pytest.raises(ConfigError, match="geometry.frame 'pannel' must be one of"):
+        _door_scene(door)

@@ -134,7 +134,7 @@ def add_run_channels(logger: Hdf5Logger, run: Experiment) -> None:
         logger.group_attrs[f"scene/objects/{obj.name}"] = {
             "geometry": geometry.kind, "size": np.array(geometry.size or [0.0, 0.0, 0.0]),
             "radius": geometry.radius or 0.0, "length": geometry.length or 0.0,
-            "frame": obj.name, "rgba": np.array(obj.rgba)}
+            "frame": obj.geometry.frame or obj.name, "rgba": np.array(obj.rgba)}
     if config.environment.floor is not None:
         logger.group_attrs["scene/floor"] = {"height": config.environment.floor.height,
                                              "rgba": np.array(config.environment.floor.rgba)}

@@ -45,18 +45,28 @@ def placement(pose: Pose) -> pin.SE3:
     return pin.SE3(pin.rpy.rpyToMatrix(*pose.rpy), np.array(pose.position, dtype=float))
 
 
+def geometry_frame(obj: SceneObjectConfig) -> str:
+    """The frame the object's geometry and mass are centred on (default its body frame)."""
+    return obj.geometry.frame or obj.name
+
+
 def _inertia(obj: SceneObjectConfig) -> pin.Inertia:
-    """Inertia of a homogeneous box, cylinder (axis z) or sphere of the object's mass."""
+    """Inertia in the body frame of a homogeneous box, cylinder (axis z) or sphere of the
+    object's mass, centred on its geometry frame."""
     if obj.joint == "fixed":
         return pin.Inertia.Zero()
     geometry, mass = obj.geometry, float(obj.mass)
     if geometry.kind == "box":
-        return box_inertia(mass, tuple(geometry.size))
-    if geometry.kind == "sphere":
-        return pin.Inertia(mass, np.zeros(3), np.eye(3) * 0.4 * mass * geometry.radius**2)
-    radial = mass * (3.0 * geometry.radius**2 + geometry.length**2) / 12.0
-    axial = 0.5 * mass * geometry.radius**2
-    return pin.Inertia(mass, np.zeros(3), np.diag([radial, radial, axial]))
+        inertia = box_inertia(mass, tuple(geometry.size))
+    elif geometry.kind == "sphere":
+        inertia = pin.Inertia(mass, np.zeros(3), np.eye(3) * 0.4 * mass * geometry.radius**2)
+    else:
+        radial = mass * (3.0 * geometry.radius**2 + geometry.length**2) / 12.0
+        axial = 0.5 * mass * geometry.radius**2
+        inertia = pin.Inertia(mass, np.zeros(3), np.diag([radial, radial, axial]))
+    if geometry.frame is None:
+        return inertia
+    return placement(obj.frames[geometry.frame]).act(inertia)
 
 
 def scene_object(obj: SceneObjectConfig) -> SceneObject:
@@ -72,13 +82,13 @@ def scene_object(obj: SceneObjectConfig) -> SceneObject:
 
 
 def object_shape(obj: SceneObjectConfig) -> Shape:
-    """The object's geometry on its body frame, for contacts and avoidance."""
-    geometry = obj.geometry
+    """The object's geometry on its geometry frame, for contacts and avoidance."""
+    geometry, frame = obj.geometry, geometry_frame(obj)
     if geometry.kind == "box":
-        return Box(obj.name, obj.name, half_extents=tuple(0.5 * s for s in geometry.size))
+        return Box(obj.name, frame, half_extents=tuple(0.5 * s for s in geometry.size))
     if geometry.kind == "sphere":
-        return Sphere(obj.name, obj.name, radius=geometry.radius)
-    return Cylinder(obj.name, obj.name, radius=geometry.radius, length=geometry.length)
+        return Sphere(obj.name, frame, radius=geometry.radius)
+    return Cylinder(obj.name, frame, radius=geometry.radius, length=geometry.length)
 
 
 def build_model(config: ExperimentConfig, base_dir: Path | None = None) -> RobotModel:
