@@ -738,13 +738,31 @@ def load_config(path: str | Path, overrides: Mapping[str, Any] | None = None) ->
 
 
 def _override(data: dict, dotted: str, value: Any) -> None:
+    """Set ``dotted`` to ``value``: parts are mapping keys, or in a list the element of that
+    ``name`` (``environment.objects.box.mass``), or an index (``tasks.0.kp``)."""
     *parents, last = dotted.split(".")
     node = data
     for part in parents:
-        node = node.setdefault(part, {})
-        if not isinstance(node, dict):
-            raise ConfigError(f"cannot override {dotted!r}: {part!r} is not a mapping")
+        if isinstance(node, list):
+            node = _list_element(node, part, dotted)
+        else:
+            node = node.setdefault(part, {})
+        if not isinstance(node, dict | list):
+            raise ConfigError(f"cannot override {dotted!r}: {part!r} is not a mapping or a list")
+    if isinstance(node, list):
+        raise ConfigError(f"cannot override {dotted!r}: {last!r} would replace a list element")
     node[last] = value
+
+
+def _list_element(items: list, part: str, dotted: str) -> Any:
+    named = [item for item in items if isinstance(item, dict) and item.get("name") == part]
+    if named:
+        return named[0]
+    if part.lstrip("-").isdigit() and -len(items) <= int(part) < len(items):
+        return items[int(part)]
+    names = [item["name"] for item in items if isinstance(item, dict) and "name" in item]
+    raise ConfigError(f"cannot override {dotted!r}: no element {part!r} in the list "
+                      f"(names: {', '.join(names) or 'none'}; indices 0 to {len(items) - 1})")
 
 
 def config_source(config: ExperimentConfig) -> str:

@@ -120,6 +120,25 @@ def test_overrides_apply_before_validation(tmp_path):
         load_config(CONFIGS["standing"], {"duration": 0.0})
 
 
+def test_overrides_reach_list_elements_by_name_or_index(tmp_path):
+    document = yaml.safe_load(CONFIGS["standing"].read_text())
+    document["environment"] = {"objects": [
+        {"name": "table", "geometry": {"kind": "box", "size": [0.3, 0.6, 0.5]}},
+        {"name": "box", "joint": "free", "mass": 0.1,
+         "geometry": {"kind": "box", "size": [0.1, 0.1, 0.1]}}]}
+    path = tmp_path / "box.yaml"
+    path.write_text(yaml.safe_dump(document))
+    config = load_config(path, {"environment.objects.box.mass": 2.5, "tasks.0.kp": 20.0,
+                                "environment.objects.box.pose.position": [-0.45, 0.03, 0.6]})
+    box = config.environment.objects[1]
+    assert box.mass == 2.5 and box.pose.position == [-0.45, 0.03, 0.6]
+    assert config.tasks[0].kp == 20.0
+    with pytest.raises(ConfigError, match="no element 'bx' in the list .*names: table, box"):
+        load_config(path, {"environment.objects.bx.mass": 1.0})
+    with pytest.raises(ConfigError, match="would replace a list element"):
+        load_config(path, {"environment.objects.box": {}})
+
+
 # --- property tests: any malformed value is a ConfigError naming the key, never a traceback ---
 
 def _leaf_paths(node, prefix=()):
