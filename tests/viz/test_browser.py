@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from tests.viz.browser import INSTALL_HINT, Browser, chromium_path
 from tests.viz.conftest import free_port
@@ -144,7 +145,11 @@ def test_page_draws_the_robot_and_follows_the_time_slider(view_server, tmp_path)
         browser.click(robot["x"], robot["y"])
         data, hidden = settled(browser, previous=end)
         keep("view_end_no_robot.png", data, tmp_path)
-        rows, columns = np.nonzero(changed_pixels(end, hidden, right))
+        changed = changed_pixels(end, hidden, right)
+        assert np.count_nonzero(changed) >= ROBOT_MIN_PIXELS
+        # the robot's silhouette is a thick blob; far grid lines that software rendering
+        # redraws differently are one or two pixels wide: an opening removes them
+        rows, columns = np.nonzero(ndimage.binary_opening(changed, structure=np.ones((5, 5))))
         assert rows.size >= ROBOT_MIN_PIXELS
         top, bottom = np.percentile(rows, [1, 99]).astype(int)
         left, right_side = np.percentile(columns, [1, 99]).astype(int)
