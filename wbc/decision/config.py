@@ -42,8 +42,8 @@ class GoalConfig(_Section):
 class ActionConfig(_Section):
     """``kind``: the behaviour (what it does with its goal's parameters); ``tasks``: {task: β}."""
 
-    kind: Literal["balance", "stand", "sit", "walk", "get_up", "grab", "lift", "make_step",
-                  "release"]
+    kind: Literal["balance", "stand", "sit", "walk", "get_up", "grab", "lift", "carry",
+                  "make_step", "release", "push", "reposition"]
     tasks: dict[Name, Annotated[float, Field(ge=0.0)]] = {}
     options: dict[str, Any] = {}
 

@@ -10,8 +10,12 @@ dHandBoxRate       its time derivative [m/s] (negative while the hands approach)
 dCoMinCH           signed distance of the CoM's floor projection to the support polygon
 dCapture           signed distance of the capture point c + ċ/ω₀ (LIPM, ω₀ = √(g/h)) to the
                    support polygon: the CoM can be stopped with the ZMP inside when ≥ 0 (§4.2.3)
+                   (c: the CoM of the robot and of what it carries; see :meth:`loaded_com`)
+dFeetBox           horizontal distance of the mid-feet point to the box (10 if no box): the
+                   distance robot/box (Table 4.2), which reaching does not change
 boxHeight          height of the box above its initial height
-rootX, rootY       pelvis position on the floor; feetX, feetY: mid-feet point; boxX, boxY
+rootX, rootY       pelvis position on the floor; feetX, feetY: mid-feet point; boxX, boxY;
+                   comX, comY: the CoM of the robot and its load
 time               the run's time [s]
 =================  ==========================================================================
 
@@ -34,8 +38,9 @@ if TYPE_CHECKING:
 
 FAR = 10.0
 RAW_PERCEPTS: tuple[str, ...] = (
-    "dGlutealChair", "dKnees", "dHandBox", "dHandBoxRate", "dCoMinCH", "dCapture", "boxHeight",
-    "rootX", "rootY", "feetX", "feetY", "boxX", "boxY", "time",
+    "dGlutealChair", "dKnees", "dHandBox", "dHandBoxRate", "dCoMinCH", "dCapture", "dFeetBox",
+    "boxHeight",
+    "rootX", "rootY", "feetX", "feetY", "boxX", "boxY", "comX", "comY", "time",
 )
 
 
@@ -63,6 +68,47 @@ class RawPercepts:
         self.box_height0 = float(model.frame_position(box)[2]) if box else 0.0
         self._previous: tuple[float, float] | None = None
         self.gravity = float(np.linalg.norm(model.model.gravity.linear))
+        # moving objects: (frame of their centre of mass, mass [kg], the simulator's closures
+        # that may hold it and contacts that may support it, if free)
+        self.objects: list[tuple[str, float, list[str], list[str]]] = []
+        for obj in run.config.environment.objects:
+            if obj.joint == "fixed":
+                continue
+            frames = {obj.name, *obj.frames}
+            free = obj.joint == "free"
+            holds = [c.name for c in run.config.simulation.closures
+                     if free and (c.frame in frames or c.other_frame in frames)]
+            supports = [name for group in run.config.simulation.contacts if free
+                        for frame, name in zip(group.frames, group.contact_names())
+                        if frame in frames]
+            self.objects.append((obj.geometry.frame or obj.name, float(obj.mass), holds,
+                                 supports))
+
+    def carried_share(self, mass: float, holds: list[str], supports: list[str]) -> float:
+        """The share of a free object's weight the robot carries [-]: none unless one of its
+        closures holds it, else what its own contacts (on a table) do not bear."""
+        scene = self.run.scene
+        if not any(scene.closures[c].is_enabled() for c in holds):
+            return 0.0
+        borne = sum(scene.contacts[c].normal_force for c in supports)
+        return min(max(1.0 - borne / (mass * self.gravity), 0.0), 1.0)
+
+    def loaded_com(self) -> tuple[np.ndarray, np.ndarray]:
+        """CoM [m] (3,) and its velocity [m/s] (3,) of the robot and of what it carries.
+
+        The model's CoM is that of every body: a box resting on a table, or a door on its
+        hinge, weighs on the table or the hinge, not on the robot's feet. Each moving object
+        counts by the share of its weight the robot carries (:meth:`carried_share`).
+        """
+        model = self.run.model
+        mass = model.total_mass
+        moment, momentum = mass * model.com(), mass * model.com_velocity()
+        for name, object_mass, holds, supports in self.objects:
+            left_out = object_mass * (1.0 - self.carried_share(object_mass, holds, supports))
+            moment -= left_out * model.frame_position(name)
+            momentum -= left_out * model.frame_velocity(name)[:3]
+            mass -= left_out
+        return moment / mass, momentum / mass
 
     def measure(self) -> dict[str, float]:
         run, model = self.run, self.run.model
@@ -82,8 +128,9 @@ class RawPercepts:
         from wbc.model.support import SupportPolygon
 
         polygon = SupportPolygon.from_points(corners)
-        com, velocity = model.com(), model.com_velocity()
+        com, velocity = self.loaded_com()
         percepts["dCoMinCH"] = float(polygon.signed_distance(com[:2]))
+        percepts["comX"], percepts["comY"] = float(com[0]), float(com[1])
         height = max(float(com[2] - corners[:, 2].mean()), 1e-3)
         capture = com[:2] + velocity[:2] / math.sqrt(self.gravity / height)
         percepts["dCapture"] = float(polygon.signed_distance(capture))
@@ -94,9 +141,11 @@ class RawPercepts:
             box = model.frame_position(self.box)
             percepts["boxX"], percepts["boxY"] = float(box[0]), float(box[1])
             percepts["boxHeight"] = float(box[2]) - self.box_height0
+            percepts["dFeetBox"] = float(np.hypot(box[0] - middle[0], box[1] - middle[1]))
         else:
             percepts["boxX"] = percepts["boxY"] = FAR
             percepts["boxHeight"] = 0.0
+            percepts["dFeetBox"] = FAR
         return percepts
 
     def _seat_distance(self) -> float:

@@ -12,7 +12,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from wbc.decision.actions import KINDS, Action, Grab, MakeStep
+from wbc.decision.actions import Action, MakeStep
+from wbc.decision.kinds import KINDS
+from wbc.decision.manipulation import Grab
 from wbc.decision.config import RulesConfig, load_rules
 from wbc.decision.engine import ActionTasks, Decision, DecisionEngine, Goal
 from wbc.decision.percepts import RAW_PERCEPTS, RawPercepts
@@ -24,7 +26,7 @@ if TYPE_CHECKING:
     from wbc.scenarios.experiment import Experiment
 
 #: Kinds whose action moves the feet with the walking behaviour.
-WALKING_KINDS = ("walk", "make_step")
+WALKING_KINDS = ("walk", "make_step", "reposition")
 
 
 class DecisionRunner:
@@ -91,6 +93,7 @@ class DecisionRunner:
         for name, action in self.actions.items():
             goal = decision.elected[name]
             parameters = self.engine.goal(goal).parameters if goal is not None else {}
+            action.track(t, decision.interests[name])
             action.update(t, decision.interests[name], dict(parameters), percepts)
         steps = sum(a.completed for a in self.actions.values() if isinstance(a, MakeStep))
         if steps > self._steps_seen:  # a completed corrective step clears a grab problem

@@ -1,9 +1,9 @@
 """Action interests over time with the percepts that drive them (thesis Figs 4.5, 4.7, 4.9, 4.11).
 
-Top: the interest δ* of every action (Eq. 4.1) in [0, 1], the engine's election
-threshold dashed. Bottom: the fuzzy percepts and action states in [0, 1] (the
-conditions of the rules); the raw distances (hands to box, CoM and capture point to
-the support border) on a second axis [m]. Events of the run as dashed vertical lines.
+Top: the interest δ* of every action (Eq. 4.1) in [0, 1]. Bottom: the fuzzy percepts
+and action states in [0, 1] (the conditions of the rules); the raw distances (hands and feet to the box or the handle,
+CoM and capture point to the support border) [m] and the hands' approach rate [m/s] on
+a second axis. Events of the run as dashed vertical lines.
 """
 
 from __future__ import annotations
@@ -18,10 +18,12 @@ from wbc.plots.style import mark_events, new_figure, save_figure, small_legend, 
 
 DECISION_GROUP = "/decision"
 PERCEPTS_GROUP = "/decision/percepts"
-#: Raw percepts drawn in metres on the lower panel's second axis.
-DISTANCES = ("dHandBox", "dCoMinCH", "dCapture", "dGlutealChair", "boxHeight")
-#: Raw percepts in other units, left out of the fuzzy panel.
-OTHER_RAW = ("dKnees",)
+#: Raw percepts drawn on the lower panel's second axis: distances [m], a rate [m/s].
+DISTANCES = ("dHandBox", "dHandBoxRate", "dFeetBox", "dFeetHandle", "dCoMinCH", "dCapture",
+             "dGlutealChair", "boxHeight")
+#: Raw percepts in other units (angles, positions, counts, ages), left out of the plot.
+OTHER_RAW = ("dKnees", "feetX", "feetY", "stepsMade", "pushesMade", "repositionsMade",
+             "stepAge")
 
 
 def decision_figure(log: RunLog) -> Figure:
@@ -47,12 +49,13 @@ def decision_figure(log: RunLog) -> Figure:
         if name in DISTANCES:
             finite = values[np.isfinite(values)]
             if finite.size and np.ptp(finite) > 0.0 and np.max(np.abs(finite)) < 5.0:
-                raw_axis.plot(timeline, values, ls="--", lw=1.0, label=f"{name} [m]")
+                unit = "m/s" if name.endswith("Rate") else "m"
+                raw_axis.plot(timeline, values, ls="--", lw=1.0, label=f"{name} [{unit}]")
         elif np.nanmin(values[1:], initial=0.0) >= -1e-9 and np.nanmax(values[1:], initial=0.0) <= 1.0 + 1e-9:
             if np.nanmax(values[1:], initial=0.0) > 0.0:
                 bottom.plot(timeline, values, lw=1.0, label=name)
     bottom.set_ylabel("fuzzy percepts [-]")
-    raw_axis.set_ylabel("distances [m]")
+    raw_axis.set_ylabel("distances [m], rates [m/s]")
     bottom.set_xlabel("time [s]")
     bottom.set_xlim(timeline[0], timeline[-1])
     bottom.grid(alpha=0.3)

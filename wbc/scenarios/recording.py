@@ -153,8 +153,9 @@ def add_decision_channels(logger: Hdf5Logger, run: Experiment) -> None:
     for name in decision.actions:
         logger.add_channel(f"decision/{name}/interest", lambda n=name: interest(n))
     names = [*decision.fuzzy, *sorted({k for a in decision.actions.values()
-                                       for k in type(a).provides}), "dHandBox", "dCoMinCH",
-             "dCapture", "dKnees", "dGlutealChair", "boxHeight"]
+                                       for k in type(a).provides}), "dHandBox", "dHandBoxRate",
+             "dFeetBox", "dCoMinCH", "dCapture", "dKnees", "dGlutealChair", "boxHeight", "feetX",
+             "feetY"]
     for name in dict.fromkeys(names):
         logger.add_channel(f"decision/percepts/{name}", lambda n=name: percept(n))
 
