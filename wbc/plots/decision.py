@@ -1,9 +1,9 @@
 """Action interests over time with the percepts that drive them (thesis Figs 4.5, 4.7, 4.9, 4.11).
 
 Top: the interest δ* of every action (Eq. 4.1) in [0, 1]. Bottom: the fuzzy percepts
-and action states in [0, 1] (the conditions of the rules); the raw distances (hands and feet to the box or the handle,
-CoM and capture point to the support border) [m] and the hands' approach rate [m/s] on
-a second axis. Events of the run as dashed vertical lines.
+and action states in [0, 1] (the conditions of the rules); the raw distances (hands and
+feet to the box or the handle, CoM and capture point to the support border) [m] and the
+hands' approach rate [m/s] on a second axis. Events of the run as dashed vertical lines.
 """
 
 from __future__ import annotations
