@@ -63,7 +63,7 @@ def decision_figure(log: RunLog) -> Figure:
     raw_lines, raw_labels = raw_axis.get_legend_handles_labels()
     if lines or raw_lines:
         bottom.legend(lines + raw_lines, labels + raw_labels, fontsize="x-small", loc="upper left",
-                      bbox_to_anchor=(1.08, 1.0), borderaxespad=0.0)
+                      bbox_to_anchor=(1.1, 1.0), borderaxespad=0.0)
     mark_events([top, bottom], log.events)
     return figure
 
