@@ -20,14 +20,19 @@ RUNNER_GROUPS = ("control", "com", "zmp", "support_polygon", "events", "scene")
 FIXTURE_KINDS = ("torques", "weights", "com_zmp", "contact_forces", "distances")
 
 
+def _figures() -> set[int]:
+    gc.collect()
+    return {id(obj) for obj in gc.get_objects() if isinstance(obj, Figure)}
+
+
 def test_every_kind_is_a_png_of_its_size_with_ink(standing_log, tmp_path):
+    before = _figures()  # other tests of this worker process may hold figures of their own
     paths = make_plots(standing_log, tmp_path / "plots")
     drawn = [kind for kind in PLOTS if kind in FIXTURE_KINDS]
     assert paths == [tmp_path / "plots" / f"{kind}.png" for kind in drawn]
     for kind, path in zip(drawn, paths):
         assert_drawn(path, SIZES.get(kind, FIGURE_SIZE), DPI)
-    gc.collect()
-    assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]  # none left open
+    assert not _figures() - before  # make_plots leaves none open
 
 
 def test_kinds_asked_for_are_the_only_ones_drawn(standing_log, tmp_path):
