@@ -54,7 +54,7 @@ goals:
     action: walk
     adequacy: "GetBox AND (isFar OR isWalking) AND NOT hasArrived"
     opportunity: isStanding
-    parameters: {toward: box, distance: 0.23}
+    parameters: {toward: box, distance: 0.23}   # the feet 23 cm from it, as in the near case
   # INTERPRETED: printed "GetBox AND NOT(hasGrabbed OR (ProblemGrab AND isStepping AND
   # LIN(0.75, stepCompletion, 1)))". With a grab problem the hands wait for the corrective
   # step and reach again when it is three quarters done: the last AND is a NOT.

@@ -1,7 +1,7 @@
 # The rules of configs/decision/grab.yaml with a reach too long (thesis §4.2.2): isNear
-# holds the box near up to 38 cm from the feet, where the arms cannot get it. Everything
-# else is unchanged; Correct Position (a step toward the box when the hands stop short)
-# makes up for the error.
+# holds the box near up to 38 cm from the feet, where the arms cannot get it; the
+# corrective step is as long as the error (14.5 cm). Everything else is unchanged: Correct
+# Position (a step toward the box when the hands stop short) makes up for the error.
 #
 # Desire = adequacy · opportunity (§4.1.2); per action the most desired goal is elected
 # (Eq. 4.1) and its tasks weighted ω = β δ* (Eq. 4.2). The text extraction of Table 4.4
@@ -57,7 +57,7 @@ goals:
     action: walk
     adequacy: "GetBox AND (isFar OR isWalking) AND NOT hasArrived"
     opportunity: isStanding
-    parameters: {toward: box, distance: 0.23}
+    parameters: {toward: box, distance: 0.23}   # the feet 23 cm from it, as in the near case
   # INTERPRETED: printed "GetBox AND NOT(hasGrabbed OR (ProblemGrab AND isStepping AND
   # LIN(0.75, stepCompletion, 1)))". With a grab problem the hands wait for the corrective
   # step and reach again when it is three quarters done: the last AND is a NOT.
