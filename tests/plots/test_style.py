@@ -27,6 +27,10 @@ def test_failed_intervals_cover_the_failed_steps_merged():
 
 
 def test_saved_figure_is_a_png_of_the_nominal_size_and_is_freed(standing_log, tmp_path):
+    from matplotlib.figure import Figure
+
+    gc.collect()  # other tests of this worker process may hold figures of their own
+    before = {id(obj) for obj in gc.get_objects() if isinstance(obj, Figure)}
     with RunLog(standing_log) as log:
         figure = new_figure(log, "a line")
         figure.subplots().plot([0.0, 1.0], [0.0, 1.0], lw=3)
@@ -38,8 +42,7 @@ def test_saved_figure_is_a_png_of_the_nominal_size_and_is_freed(standing_log, tm
     assert colour_fraction(pixels) > 1e-3  # the blue line
     del figure
     gc.collect()
-    from matplotlib.figure import Figure
-    assert not [obj for obj in gc.get_objects() if isinstance(obj, Figure)]
+    assert not {id(obj) for obj in gc.get_objects() if isinstance(obj, Figure)} - before
 
 
 def test_an_axes_without_data_is_not_taken_for_a_plot(standing_log, tmp_path):
