@@ -23,7 +23,7 @@ from wbc.lqp import BehaviourController, LQPController, PointContact
 from wbc.model import RobotModel
 from wbc.model.support import SupportPolygon, zmp_from_point_forces
 from wbc.tasks import FrameTask, JointTask, StepParameters, Walking
-from wbc.tasks.walking_pattern import yaw_of
+from wbc.tasks.walking_pattern import mean_heading, yaw_of
 
 KNEE_BEND = 0.15
 WALKING_POSTURE = {
@@ -49,12 +49,6 @@ def walking_configuration(model: RobotModel) -> np.ndarray:
     model.update(q, np.zeros(model.nv))
     q[2] -= 0.5 * (model.frame_position("l_sole")[2] + model.frame_position("r_sole")[2])
     return q
-
-
-def mean_heading(poses) -> float:
-    """Circular mean of the soles' yaws [rad]."""
-    yaws = [yaw_of(pose.rotation) for pose in poses]
-    return math.atan2(sum(math.sin(y) for y in yaws), sum(math.cos(y) for y in yaws))
 
 
 @dataclass

@@ -46,7 +46,7 @@ from wbc.tasks import (
     ZMPPreviewController,
     ZMPPreviewTask,
 )
-from wbc.tasks.walking_pattern import yaw_of
+from wbc.tasks.walking_pattern import mean_heading
 
 
 #: Stand-in for a zero weight at the end of a transition: the logarithmic law of Eq. 2.50
@@ -195,8 +195,7 @@ def walk_target(walking: Walking, goal: WalkGoal) -> tuple[np.ndarray, float]:
     """(mid-feet goal [m] (2,), final heading [rad]) of a walk goal relative to the soles now."""
     poses = walking.sole_poses()
     start = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
-    yaws = [yaw_of(p.rotation) for p in poses.values()]
-    heading = math.atan2(sum(map(math.sin, yaws)), sum(map(math.cos, yaws)))
+    heading = mean_heading(poses.values())
     c, s = math.cos(heading), math.sin(heading)
     target = start + goal.forward * np.array([c, s]) + goal.leftward * np.array([-s, c])
     return target, heading + goal.turn
@@ -215,11 +214,18 @@ def avoided_pairs(config: ExperimentConfig, shapes: dict[str, Shape]) -> dict[st
     return pairs
 
 
+def initial_posture(model: RobotModel) -> dict[str, float]:
+    """{actuated joint: angle [rad]} at the model's last update (the goals' base)."""
+    q = model.q
+    return {j: float(q[model.q_slice(j)][0]) for j in model.actuated_joint_names}
+
+
 def build_controller(config: ExperimentConfig, model: RobotModel, shapes: dict[str, Shape],
-                     walking: Walking | None) -> LQPController:
+                     walking: Walking | None, posture: dict[str, float] | None = None
+                     ) -> LQPController:
     """The LQP controller of ``config`` (model updated at the initial state)."""
     controller = config.controller
-    posture = {j: float(model.q[model.q_slice(j)][0]) for j in model.actuated_joint_names}
+    posture = initial_posture(model) if posture is None else posture
     tasks = [build_task(t, model, posture, config.dt) for t in config.tasks]
     if walking is not None:
         tasks.extend(walking.tasks)

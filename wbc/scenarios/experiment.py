@@ -22,7 +22,7 @@ import numpy as np
 from wbc.config import Event, ExperimentConfig, TimeTrigger, WalkAction, load_config
 from wbc.exceptions import ConfigError, SimulationDiverged
 from wbc.lqp import BehaviourController
-from wbc.scenarios.control import build_controller, build_walking
+from wbc.scenarios.control import build_controller, build_walking, initial_posture
 from wbc.scenarios.events import EventEngine
 from wbc.scenarios.measurements import Measurements
 from wbc.scenarios.metric_sets import REGISTRY, check_expectations
@@ -83,7 +83,9 @@ class Experiment:
         self.scene = build_world(config, model, self.q0)
         self.world = self.scene.world
         self.walking = build_walking(config, model)
-        self.controller = build_controller(config, model, self.scene.shapes, self.walking)
+        self.posture = initial_posture(model)  # model updated at q0 by the builders
+        self.controller = build_controller(config, model, self.scene.shapes, self.walking,
+                                           self.posture)
         top = (BehaviourController(self.controller, [self.walking]) if self.walking is not None
                else self.controller)
         self.world.add_controller(TorqueController(top, name="lqp"))
@@ -93,7 +95,6 @@ class Experiment:
         floor = config.environment.floor
         self.measurements = Measurements(self.world, self.floor_contacts,
                                          floor.height if floor is not None else 0.0)
-        self.posture = {j: float(self.q0[model.q_slice(j)][0]) for j in model.actuated_joint_names}
         events = list(config.events)
         if config.walking is not None and config.walking.goal is not None:
             events.insert(0, Event(name="walking_start", when=TimeTrigger(time=config.walking.start),

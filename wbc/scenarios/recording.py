@@ -166,10 +166,8 @@ def add_run_summary(logger: Hdf5Logger, run: Experiment) -> None:
     if walking is not None and walking.pattern is not None:
         steps = walking.pattern.footsteps
         logger.add_dataset("walking/footsteps", np.array(
-            [[*s.pose.translation[:2], _yaw(s.pose), s.time] for s in steps]).reshape(-1, 4),
+            [[*s.pose.translation[:2], yaw_of(s.pose.rotation), s.time] for s in steps]
+        ).reshape(-1, 4),
             attrs={"feet": json.dumps([s.foot for s in steps])})
     logger.group_attrs["events"] = {"log": json.dumps([e.as_dict() for e in run.events.log])}
 
-
-def _yaw(pose: pin.SE3) -> float:
-    return yaw_of(pose.rotation)

@@ -38,6 +38,12 @@ def yaw_of(rotation: np.ndarray) -> float:
     return math.atan2(rotation[1, 0], rotation[0, 0])
 
 
+def mean_heading(poses) -> float:
+    """Circular mean of the headings of ``poses`` (``pin.SE3``) [rad]."""
+    yaws = [yaw_of(pose.rotation) for pose in poses]
+    return math.atan2(sum(map(math.sin, yaws)), sum(map(math.cos, yaws)))
+
+
 def _wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 

@@ -8,15 +8,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.scenarios.metric_sets import register
-from wbc.tasks.walking_pattern import yaw_of
+from wbc.tasks.walking_pattern import mean_heading, yaw_of
 
 if TYPE_CHECKING:
     from wbc.scenarios.experiment import Experiment
-
-
-def _mean_heading(poses) -> float:
-    yaws = [yaw_of(pose.rotation) for pose in poses]
-    return math.atan2(sum(map(math.sin, yaws)), sum(map(math.cos, yaws)))
 
 
 @register
@@ -42,7 +37,7 @@ class WalkingMetrics:
         self.chest0 = model.frame_placement(self.upper_body).rotation.copy()
         poses = self.walking.sole_poses()
         self.start = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
-        self.start_heading = _mean_heading(poses.values())
+        self.start_heading = mean_heading(poses.values())
         self.stance_origin: dict[str, np.ndarray] = {}
         self.apex = dict.fromkeys(self.walking.soles, 0.0)
         self.apexes: list[float] = []
@@ -78,7 +73,7 @@ class WalkingMetrics:
                 self.other_jump = max(self.other_jump, jump)
         self.previous_torque = solution.torque.copy()
         tilt = model.frame_placement(self.upper_body).rotation @ self.chest0.T @ np.array([0.0, 0.0, 1.0])
-        heading = _mean_heading(walking.sole_poses().values())
+        heading = mean_heading(walking.sole_poses().values())
         forward = tilt[0] * math.cos(heading) + tilt[1] * math.sin(heading)
         self.pitches.append(math.atan2(forward, tilt[2]))
 
@@ -86,7 +81,7 @@ class WalkingMetrics:
         walking = self.walking
         poses = walking.sole_poses()
         final = 0.5 * (poses["left"].translation[:2] + poses["right"].translation[:2])
-        goal, heading = run.walk_goal if run.walk_goal is not None else (final, _mean_heading(poses.values()))
+        goal, heading = run.walk_goal if run.walk_goal is not None else (final, mean_heading(poses.values()))
         height = walking.pattern.parameters.height if walking.pattern else walking.parameters.height
         pitch = np.array(self.pitches) if self.pitches else np.zeros(1)
         return {
