@@ -1,6 +1,6 @@
 """Each backend in the loop: the standing and walking experiments run end to end, then replayed.
 
-For each config and backend b (tolerance of ``tests/lqp/conftest.py::TOLERANCE``):
+For each config and backend b (tolerance ``wbc.solvers.FINEST_TOLERANCE``):
 
 1. **Run**: ``Experiment.from_file(config, {"controller.backend": b, "controller.tolerance":
    ε_b}).run(...)``: its ``expect`` verdict, QP failures and control-step times (mean,
@@ -33,8 +33,6 @@ from wbc.solvers import FINEST_TOLERANCE
 
 REFERENCE_BACKEND = "daqp"
 CONFIGS: tuple[str, ...] = ("standing", "walking")
-#: Tolerance of each backend in the loop: the finest it reaches reliably.
-TOLERANCE = FINEST_TOLERANCE
 
 
 @dataclass(frozen=True)
@@ -71,7 +69,7 @@ class ClosedLoopResult:
 
 
 def _overrides(backend: str) -> dict:
-    return {"controller.backend": backend, "controller.tolerance": TOLERANCE[backend]}
+    return {"controller.backend": backend, "controller.tolerance": FINEST_TOLERANCE[backend]}
 
 
 def _logged_run(log: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -135,7 +133,7 @@ def run_closed_loop(config: Path, backends: Sequence[str],
             torques, replay_failures = replay(config, backend, q_ref, v_ref)
             metrics = result.metrics
             results.append(ClosedLoopResult(
-                scenario=config.stem, backend=backend, tolerance=TOLERANCE[backend],
+                scenario=config.stem, backend=backend, tolerance=FINEST_TOLERANCE[backend],
                 passed=result.passed, qp_failures=int(metrics["qp_failures"]),
                 step_mean_us=_micro(metrics.get("control_step_mean")),
                 step_median_us=_micro(metrics.get("control_step_median")),

@@ -249,7 +249,7 @@ def write_report(path: Path, evaluation: Evaluation, problems: Sequence,
     if closed_loop:
         lines += ["## Closed loop", "",
                   "Each backend drives the experiment end to end with the tolerance of "
-                  "`tests/lqp/conftest.py::TOLERANCE` (`benchmarks/solvers/closed_loop.py`): "
+                  "`wbc.solvers.FINEST_TOLERANCE` (`benchmarks/solvers/closed_loop.py`): "
                   "its `expect` verdict, failed QPs and control-step times (`metrics.json`). "
                   "*Replayed*: the largest torque difference to the reference run (daqp, "
                   "ε = 1e-10) with the world set to the reference run's logged state before "

@@ -10,7 +10,6 @@ import pytest
 import qpsolvers
 import yaml
 
-from closed_loop import TOLERANCE as CLOSED_LOOP_TOLERANCE
 from closed_loop import ClosedLoopResult, run_closed_loop
 from evaluate import (
     SETTINGS,
@@ -39,7 +38,6 @@ from record import (
 )
 from report import SETTING_COLUMNS, closed_loop_table, plot_runtimes, write_report
 from run import evenly_spaced
-from tests.lqp.conftest import TOLERANCE as LQP_TOLERANCE
 from wbc.cli import main
 from wbc.solvers import LevelStatistics, available_backends
 
@@ -306,10 +304,6 @@ def test_a_tiny_evaluation_writes_the_report_with_its_tables(test_set, tmp_path)
     for heading in ("## Method", "## Test set", "## Versions", "| OMP_NUM_THREADS | 1 |",
                     "| qpsolvers |", "| CPU |", "![Runtimes per backend and setting](solvers.png)"):
         assert heading in text
-
-
-def test_the_closed_loop_tolerances_are_the_controller_tests_ones():
-    assert CLOSED_LOOP_TOLERANCE == LQP_TOLERANCE
 
 
 def test_a_replay_of_the_reference_run_reproduces_its_torques(tmp_path):
