@@ -120,3 +120,31 @@ def test_the_magnitude_of_eliminated_data_is_kept_and_sets_the_relative_scale():
     assert _data_magnitude(block) == 278.0 and _data_magnitude(Constraints(2, b=None)) == 1.0
     with pytest.raises(QPError, match="magnitude"):
         Constraints(2, magnitude=-1.0)
+
+
+def test_loosened_rows_contain_the_point_and_only_near_rows_move():
+    G = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    block = Constraints(2, A=np.array([[1.0, -1.0]]), b=np.array([0.5]), G=G,
+                        h=np.array([1.0, 5.0, 1.0]), lb=np.array([0.0, -1.0]),
+                        ub=np.array([2.0, 1.0]), name="limits")
+    x = np.array([1.0 + 1e-10, 0.5])  # violates row 0 by 1e-10, on row 2's far side
+    loosened = block.loosened_to(x, margin=1e-9)
+    np.testing.assert_array_equal(loosened.h[1], 5.0)  # far from x: unchanged
+    assert loosened.h[0] == pytest.approx(1.0 + 1e-10 + 1e-9, abs=1e-15)
+    assert loosened.h[2] == pytest.approx(1.5 + 1e-10 + 1e-9, abs=1e-15)
+    np.testing.assert_array_equal(loosened.lb, block.lb)
+    np.testing.assert_array_equal(loosened.ub, block.ub)
+    assert np.all(loosened.G @ x < loosened.h)  # x is strictly inside
+    np.testing.assert_array_equal(loosened.A, block.A)  # equalities are kept
+    np.testing.assert_array_equal(loosened.b, block.b)
+    at_bound = block.loosened_to(np.array([2.0, -1.0]), margin=1e-9)
+    assert at_bound.ub[0] == 2.0 + 1e-9 and at_bound.lb[1] == -1.0 - 1e-9
+    assert at_bound.name == "limits"
+
+
+def test_loosened_to_checks_the_point():
+    block = Constraints(2, G=np.eye(2), h=np.ones(2), name="limits")
+    with pytest.raises(DimensionError, match="limits"):
+        block.loosened_to(np.zeros(3))
+    with pytest.raises(NonFiniteError, match="limits"):
+        block.loosened_to(np.array([np.nan, 0.0]))

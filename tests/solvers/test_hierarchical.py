@@ -9,6 +9,7 @@ import scipy.linalg
 import wbc.solvers.hierarchical as hierarchical_module
 from tests.solvers.conftest import ACCURACY, orthonormal_rows
 from wbc.solvers import (
+    FINEST_TOLERANCE,
     WARM_START_BACKENDS,
     Constraints,
     HierarchicalStrategy,
@@ -127,19 +128,86 @@ def test_failed_lower_level_keeps_the_solution_above(monkeypatch, rng):
 
     def fail_second_level(qp, settings, initvals=None):
         calls.append(qp)
-        if len(calls) == 2:
-            return Solution(x=None, success=False, status="maximum iterations reached",
-                            primal_residual=np.inf, dual_residual=None, objective=None,
-                            solve_time=1e-4, backend=settings.backend, iterations=7)
+        if len(calls) in (2, 3):  # level 1, and level 1 again with its rows moved out
+            return _failure(settings)
         return real_solve(qp, settings, initvals)
 
     monkeypatch.setattr(hierarchical_module, "solve_least_squares", fail_second_level)
     solution = HierarchicalStrategy().solve(levels, constraints, settings)
-    assert not solution.success and solution.failed_level == 1 and len(calls) == 2
+    assert not solution.success and solution.failed_level == 1 and len(calls) == 3
     assert "level 1 failed: maximum iterations reached; x solves levels 0" in solution.status
     np.testing.assert_array_equal(solution.x, level0.x)
     assert [s.success for s in solution.levels] == [True, False]
     assert solution.level_costs[0] == pytest.approx(level0.level_costs[0], abs=1e-20)
+
+
+def _failure(settings: SolverSettings) -> Solution:
+    return Solution(x=None, success=False, status="maximum iterations reached",
+                    primal_residual=np.inf, dual_residual=None, objective=None,
+                    solve_time=1e-4, backend=settings.backend, iterations=7)
+
+
+def bounded_problem(rng, n=5):
+    """Level 0 pushed onto the row x_0 ≤ 1, level 1 onto x_0 + x_1 ≤ 2 (so x_1 = 1 once
+    x_0 = 1 is kept), then x = 0 on a random rotation of the rest."""
+    G = np.zeros((2, n))
+    G[0, 0], G[1, :2] = 1.0, 1.0
+    constraints = Constraints(n, G=G, h=np.array([1.0, 2.0]), lb=-10 * np.ones(n),
+                              ub=10 * np.ones(n))
+    first, second = np.eye(n)[:1], np.eye(n)[1:2]
+    rest = orthonormal_rows(rng, n)
+    levels = [[Objective(first, np.array([2.0]))], [Objective(second, np.array([3.0]))],
+              [Objective(rest, np.zeros(n))]]
+    return constraints, levels
+
+
+def test_a_level_failed_at_the_point_above_is_solved_again_with_its_rows_moved_out(
+        backend, rng, monkeypatch):
+    # level 0 ends on its row, within ε of it on either side, and level 1 is held there
+    # by E0 x = E0 x0*: a backend may find a set so pinned infeasible by ε (daqp did, on
+    # the §3.4.1 sequence). The first attempt at level 1 is made to fail here: the
+    # retry, with the rows moved out to contain x0* by ε, must solve it, and its point
+    # must meet the constraints as given to the tolerance.
+    constraints, levels = bounded_problem(rng)
+    settings = SolverSettings(backend, tolerance=FINEST_TOLERANCE[backend])
+    above = HierarchicalStrategy().solve(levels[:1], constraints, settings).x
+    real_solve = hierarchical_module.solve_least_squares
+    blocks = []
+
+    def fail_level_1_once(qp, settings, initvals=None):
+        blocks.append(qp.constraints)
+        if len(blocks) == 2:
+            return _failure(settings)
+        return real_solve(qp, settings, initvals)
+
+    monkeypatch.setattr(hierarchical_module, "solve_least_squares", fail_level_1_once)
+    solution = HierarchicalStrategy().solve(levels, constraints, settings)
+    assert solution.success, solution.status
+    assert len(blocks) == 4  # level 0, level 1 failed, level 1 again, level 2
+    assert "rows moved out to the point of the levels above" in solution.levels[1].status
+    retry = blocks[2]
+    assert np.all(retry.h >= blocks[1].h) and np.all(retry.G @ above < retry.h)
+    np.testing.assert_array_equal(retry.A, blocks[1].A)  # E0 x = E0 x0* is kept
+    threshold = settings.primal_threshold(10.0)
+    assert constraints.violation(solution.x) <= threshold
+    np.testing.assert_allclose(solution.x[:2], [1.0, 1.0], rtol=0, atol=threshold)
+
+
+def test_a_level_is_not_solved_twice_when_it_succeeds(backend, rng, monkeypatch):
+    constraints, levels = bounded_problem(rng)
+    real_solve = hierarchical_module.solve_least_squares
+    calls = []
+
+    def count(qp, settings, initvals=None):
+        calls.append(qp)
+        return real_solve(qp, settings, initvals)
+
+    monkeypatch.setattr(hierarchical_module, "solve_least_squares", count)
+    solution = HierarchicalStrategy().solve(
+        levels, constraints, SolverSettings(backend, tolerance=FINEST_TOLERANCE[backend]))
+    assert solution.success, solution.status
+    assert len(calls) == 3
+    assert not any("moved out" in level.status for level in solution.levels)
 
 
 def test_infeasible_constraints_fail_at_level0_without_a_point(backend):

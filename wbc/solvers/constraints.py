@@ -110,6 +110,26 @@ class Constraints:
         object.__setattr__(other, "b", b)
         return other
 
+    def loosened_to(self, x: np.ndarray, margin: float = 0.0) -> Constraints:
+        """The same block with each inequality and bound moved out to contain ``x``.
+
+        h ← max(h, G x + margin), lb ← min(lb, x − margin), ub ← max(ub, x + margin):
+        only rows within ``margin`` of ``x`` or violated there move, and a point
+        ``x`` that violates rows by its solver's tolerance is then strictly feasible.
+        Equalities are unchanged.
+        """
+        x = as_vector(x, self.label, "x", self.n)
+        other = object.__new__(Constraints)
+        for name in ("n", "A", "b", "G", "name", "magnitude"):
+            object.__setattr__(other, name, getattr(self, name))
+        h = None if self.G is None else np.maximum(self.h, self.G @ x + margin)
+        lb = None if self.lb is None else np.minimum(self.lb, x - margin)
+        ub = None if self.ub is None else np.maximum(self.ub, x + margin)
+        object.__setattr__(other, "h", h)
+        object.__setattr__(other, "lb", lb)
+        object.__setattr__(other, "ub", ub)
+        return other
+
     def with_fixed_variables_as_equalities(self) -> Constraints:
         """The same set, with each variable whose bounds coincide (lb_j = ub_j) an equality.
 

@@ -2,11 +2,21 @@
 
 Level i minimises ½ (T_i + ω0² T0) subject to the constraints and to E_j x = E_j x_j*
 for every level j < i (Eq. 2.46, Algorithm 5), where E_j stacks the rows of level j's
-objectives. Two implementation choices keep the cascade robust:
+objectives. Three implementation choices keep the cascade robust:
 
 * the right-hand sides are taken at the latest solution x_{i-1}*, which satisfies
   every E_j x = E_j x_j* (j < i) already: the stacked system is then exactly
   consistent, and so is the problem (x_{i-1}* is feasible);
+* the point x_{i-1}* meets the inequalities only to its backend's tolerance: it may
+  violate a row by up to ε (the second stage of :mod:`wbc.solvers.two_stage` relaxes
+  rows by ε). Where the equalities pin a lower level to that point, its QP can then be
+  infeasible by that much, and a backend may report it so (daqp did on the §3.4.1
+  sequence). A level that fails is solved once more with its inequalities and bounds
+  moved out to contain x_{i-1}* with a margin ε (:meth:`Constraints.loosened_to`), and
+  its point accepted only if it violates the constraints as given by no more than ε
+  accepts. Only on failure: on a feasible set pinched to zero width, the sliver of
+  width ε this leaves took piqp hundreds of iterations (flat curvature ε) where the
+  set as given took twenty;
 * the stacked rows are reduced to an independent set (:class:`RowSpace`): redundant
   or dependent rows, e.g. a task repeated below or a posture task covering a CoM task,
   would otherwise make the equality manifold's basis ill-defined. The
@@ -22,6 +32,8 @@ above it (``failed_level`` names the failed one).
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 
@@ -39,7 +51,7 @@ from wbc.solvers.strategy import (
     inconsistent_equalities,
     level_costs,
 )
-from wbc.solvers.two_stage import solve_least_squares
+from wbc.solvers.two_stage import residual_scale, solve_least_squares
 
 
 def _level_rows(level: list[Objective], n: int) -> np.ndarray:
@@ -94,9 +106,9 @@ class HierarchicalStrategy(Strategy):
             rows, targets = weighted_rows(stages[i], n)
             block = c.with_equalities(equalities if equalities.shape[0] else None,
                                       rhs if equalities.shape[0] else None)
-            qp = state_least_squares(rows, targets, self.regularization, block,
-                                     self.rank_tolerance, defer_rows=True)
-            result = solve_least_squares(qp, settings, self._initial_guess(i, n, settings))
+            result = self._solve_level(i, rows, targets, block, settings)
+            if not result.success and x is not None:
+                result = self._solve_loosened(i, rows, targets, block, c, x, settings, result)
             statistics.append(LevelStatistics(
                 level=i, success=result.success, status=result.status,
                 primal_residual=result.primal_residual, solve_time=result.solve_time,
@@ -114,6 +126,29 @@ class HierarchicalStrategy(Strategy):
             equalities = np.vstack([equalities, rows[kept]])
             rhs = equalities @ x
         return self._report(checked, constraints, settings, x, last, statistics, failed, reason)
+
+    def _solve_level(self, level: int, rows: np.ndarray, targets: np.ndarray,
+                     block: Constraints, settings: SolverSettings) -> Solution:
+        qp = state_least_squares(rows, targets, self.regularization, block,
+                                 self.rank_tolerance, defer_rows=True)
+        return solve_least_squares(qp, settings, self._initial_guess(level, block.n, settings))
+
+    def _solve_loosened(self, level: int, rows: np.ndarray, targets: np.ndarray,
+                        block: Constraints, constraints: Constraints, above: np.ndarray,
+                        settings: SolverSettings, failure: Solution) -> Solution:
+        """The level again, its inequalities and bounds moved out to contain the point
+        ``above`` of the levels above by ε (module docstring); ``failure`` if it fails too
+        or if its point violates ``constraints`` by more than ε accepts."""
+        loosened = block.loosened_to(above, settings.tolerance)
+        result = self._solve_level(level, rows, targets, loosened, settings)
+        if not result.success:
+            return failure
+        violation = constraints.violation(result.x)
+        if violation > settings.primal_threshold(residual_scale(constraints, result.x)):
+            return failure
+        return dataclasses.replace(
+            result, primal_residual=violation,
+            status=f"{result.status}; rows moved out to the point of the levels above")
 
     def _report(self, checked: list[list[Objective]], constraints: Constraints | None,
                 settings: SolverSettings, x: np.ndarray | None, last: Solution | None,

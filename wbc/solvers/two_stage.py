@@ -52,7 +52,7 @@ def _failure(settings: SolverSettings, status: str, first: Solution | None = Non
                     iterations=None if first is None else first.iterations)
 
 
-def _magnitude(constraints: Constraints, x: np.ndarray) -> float:
+def residual_scale(constraints: Constraints, x: np.ndarray) -> float:
     """max(‖x‖∞, ‖b‖∞, ‖A x‖∞, ‖h‖∞, ‖G x‖∞, magnitude): the scale of the primal residual."""
     scale = max(float(np.abs(x).max(initial=0.0)), constraints.magnitude)
     for matrix, vector in ((constraints.A, constraints.b), (constraints.G, constraints.h)):
@@ -62,7 +62,7 @@ def _magnitude(constraints: Constraints, x: np.ndarray) -> float:
 
 
 def _check_point(constraints: Constraints, x: np.ndarray) -> tuple[float, float, bool]:
-    """(violation, magnitude, inside): ``Constraints.violation``, :func:`_magnitude` and
+    """(violation, magnitude, inside): ``Constraints.violation``, :func:`residual_scale` and
     whether every inequality and bound holds exactly at ``x``, with one product per block."""
     violation, inside = 0.0, True
     scale = max(float(np.abs(x).max(initial=0.0)), constraints.magnitude)
@@ -149,7 +149,7 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
                             primal_residual=violation, dual_residual=None, objective=qp.cost(x),
                             solve_time=0.0, backend=settings.backend, iterations=0)
         qp = qp.with_rows()
-    threshold = settings.primal_threshold(_magnitude(constraints, qp.origin))
+    threshold = settings.primal_threshold(residual_scale(constraints, qp.origin))
     if qp.constant_violation > threshold:
         return _failure(settings, f"infeasible: a constraint row is constant where the "
                                   f"equalities hold, and violated there by "
@@ -191,7 +191,7 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
             u[qp.flat] = 0.0  # no row involves them: the least-norm choice is exact
     x = qp.origin.copy() if u is None else qp.point(u)
     residual = constraints.violation(x)
-    threshold = settings.primal_threshold(_magnitude(constraints, x))
+    threshold = settings.primal_threshold(residual_scale(constraints, x))
     if residual > threshold:
         return dataclasses.replace(
             _failure(settings, f"{status}, but the constraint violation {residual:.3g} "
