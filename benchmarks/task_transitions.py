@@ -1,10 +1,9 @@
 """Transitions in the task set, weighted vs hierarchical strategy (thesis §3.4.1, Fig. 3.18).
 
 Run: ``OMP_NUM_THREADS=1 python benchmarks/task_transitions.py [--out DIR]``.
-Runs ``configs/transitions_weighted.yaml`` and ``benchmarks/configs/
-transitions_hierarchical.yaml`` (the same grab, carry and put-down sequence: weights
-moved over 0.5 s, or priority levels switched at once), writes each run's folder under
-DIR and ``DIR/fig_3_18.png`` (importances over torques, side by side), and prints per run
+Runs ``configs/transitions_weighted.yaml`` and ``configs/transitions_hierarchical.yaml``
+(the same grab, carry and put-down sequence: weights moved over 0.5 s, or priority
+levels switched at once), writes each run's folder under DIR and ``DIR/fig_3_18.png`` (importances over torques, side by side), and prints per run
 the QP failures, the box's distance to its target place, the largest per-step torque
 jump, and the ratio of the two runs' largest jumps (the weighted run's should be at most
 a third of the hierarchical one's).
@@ -25,7 +24,7 @@ from wbc.scenarios import Experiment  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 CONFIGS = {
     "weighted": ROOT / "configs" / "transitions_weighted.yaml",
-    "hierarchical": ROOT / "benchmarks" / "configs" / "transitions_hierarchical.yaml",
+    "hierarchical": ROOT / "configs" / "transitions_hierarchical.yaml",
 }
 
 

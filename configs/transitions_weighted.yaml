@@ -8,9 +8,11 @@ duration: 10.5
 dt: 0.01
 robot:
   # bent knees: with straight legs the pelvis height is nearly fixed by the feet (a
-  # singular leg), as in the walking experiments
-  joints: {l_hip_pitch: 0.15, r_hip_pitch: 0.15, l_knee: -0.3, r_knee: -0.3,
-           l_ankle_pitch: -0.15, r_ankle_pitch: -0.15,
+  # singular leg), as in the walking experiments; bent 0.5 rad, as the pelvis moves back to
+  # keep the CoM over the feet while the hands reach forward the knees unbend, and from
+  # 0.3 rad they met their limit (-0.1 rad) with the palms still 14 mm short of the handles
+  joints: {l_hip_pitch: 0.25, r_hip_pitch: 0.25, l_knee: -0.5, r_knee: -0.5,
+           l_ankle_pitch: -0.25, r_ankle_pitch: -0.25,
            l_shoulder_roll: 0.4, r_shoulder_roll: 0.4, l_elbow: 0.5, r_elbow: 0.5}
 environment:
   objects:
@@ -126,7 +128,7 @@ events:
       - {weight: spine, value: 1.0e-3, duration: 0.5}
       - {weight: box, value: 0.1, duration: 0.5}
       - {goal: box, target: {frame: box_target, position: [0.0, 0.0, 0.003], duration: 1.5}}
-  - name: release  # the hands (→ 1e-1) hold where they are, the box task (→ 0) goes
+  - name: release  # the hands (→ 1e-1) hold where they are
     after: drop
     when: {time: 0.0}
     delay: 2.0
@@ -135,11 +137,19 @@ events:
       - {weight: r_hand, value: 0.1, duration: 0.5}
       - {goal: l_hand, target: {position: [0.0, 0.0, 0.0], relative: true}}
       - {goal: r_hand, target: {position: [0.0, 0.0, 0.0], relative: true}}
-      - {weight: box, value: 0.0, duration: 0.5}
-  - name: open  # the closures open (controller and simulator), the hands move away
+  # then the box task (→ 0) goes: fading it while the hands' weights rise left both near
+  # 1e-5 half-way (the logarithmic law), the box sank its 3 mm onto the table while still
+  # held, and the table (unknown to the controller) kicked it (7 N, a 1.2 N·m torque jump)
+  - name: let_go
     after: release
     when: {time: 0.0}
-    delay: 1.0
+    delay: 0.5
+    do:
+      - {weight: box, value: 0.0, duration: 0.5}
+  - name: open  # the closures open (controller and simulator), the hands move away
+    after: let_go
+    when: {time: 0.0}
+    delay: 0.5
     do:
       - {open: [l_grasp, r_grasp], where: controller}
       - {open: [l_hand_handle1, l_hand_handle2, l_hand_wrist, r_hand_handle1, r_hand_handle2,

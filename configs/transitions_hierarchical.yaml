@@ -7,9 +7,11 @@ duration: 10.5
 dt: 0.01
 robot:
   # bent knees: with straight legs the pelvis height is nearly fixed by the feet (a
-  # singular leg), as in the walking experiments
-  joints: {l_hip_pitch: 0.15, r_hip_pitch: 0.15, l_knee: -0.3, r_knee: -0.3,
-           l_ankle_pitch: -0.15, r_ankle_pitch: -0.15,
+  # singular leg), as in the walking experiments; bent 0.5 rad, as the pelvis moves back to
+  # keep the CoM over the feet while the hands reach forward the knees unbend, and from
+  # 0.3 rad they met their limit (-0.1 rad) with the palms still 14 mm short of the handles
+  joints: {l_hip_pitch: 0.25, r_hip_pitch: 0.25, l_knee: -0.5, r_knee: -0.5,
+           l_ankle_pitch: -0.25, r_ankle_pitch: -0.25,
            l_shoulder_roll: 0.4, r_shoulder_roll: 0.4, l_elbow: 0.5, r_elbow: 0.5}
 environment:
   objects:

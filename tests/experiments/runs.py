@@ -1,0 +1,28 @@
+"""Reading the bundled experiments' runs (once per session, through ``wbc run``)."""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+
+from tests.scenarios.conftest import run_bundled
+
+
+def passed_metrics(name: str) -> dict:
+    """metrics.json of bundled config ``name``, which must pass its bounds without a failed QP."""
+    code, metrics, _ = run_bundled(name)
+    assert code == 0, metrics["expect"]
+    assert metrics["qp_failures"] == 0 and metrics["error"] is None
+    return metrics
+
+
+def logged(name: str, *datasets: str) -> dict[str, np.ndarray]:
+    """The timeline and ``datasets`` of the run's log.h5."""
+    _, _, out = run_bundled(name)
+    with h5py.File(out / "log.h5", "r") as file:
+        return {key: file[key][()] for key in ("timeline", *datasets)}
+
+
+def row_at(log: dict, t: float) -> int:
+    """The log row closest to time ``t``."""
+    return int(np.argmin(np.abs(log["timeline"] - t)))
