@@ -109,20 +109,11 @@ def _copy(problem: qpsolvers.Problem) -> qpsolvers.Problem:
 
 
 def backend_calls(levels) -> list[tuple[int, int]]:
-    """(level, stage) of each backend call of one strategy solve, from its level reports.
-
-    A level whose solve took no backend time called none (its unconstrained optimum met
-    every row, or the levels above determined it); otherwise stage 1 ran, and stage 2 too
-    when the status reports the flat directions (refined or not).
-    """
-    calls = []
-    for statistics in levels:
-        if statistics.solve_time == 0.0:
-            continue
-        calls.append((statistics.level, 1))
-        if "flat directions" in statistics.status:
-            calls.append((statistics.level, 2))
-    return calls
+    """(level, stage) of each backend call of one strategy solve, from its level reports
+    (``LevelStatistics.stages``: none for a level whose unconstrained optimum met every
+    row or that the levels above determined; stage 1, then stage 2 when the flat
+    directions were refined; both attempts of a level solved again)."""
+    return [(statistics.level, stage) for statistics in levels for stage in statistics.stages]
 
 
 def run_and_observe(path: Path, formalism: str, strategy: str) -> tuple[list[ObservedQP], dict]:

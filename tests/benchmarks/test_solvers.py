@@ -158,16 +158,14 @@ def test_the_recorder_is_deterministic_and_labels_every_backend_call(tmp_path):
 
 
 def test_backend_calls_follow_the_level_reports():
-    def level(index: int, status: str, solve_time: float) -> LevelStatistics:
-        return LevelStatistics(level=index, success=True, status=status, primal_residual=0.0,
-                               solve_time=solve_time, iterations=None, equality_rows=0,
-                               dropped_rows=0)
+    def level(index: int, stages: tuple[int, ...]) -> LevelStatistics:
+        return LevelStatistics(level=index, success=True, status="solved", primal_residual=0.0,
+                               solve_time=1e-4 * len(stages), iterations=None, equality_rows=0,
+                               dropped_rows=0, stages=stages)
 
-    reports = [level(0, "the unconstrained optimum meets every row; no backend called", 0.0),
-               level(1, "solved; flat directions refined", 2e-4),
-               level(2, "solved", 1e-4),
-               level(3, "solved; flat directions not refined (failed)", 3e-4)]
-    assert backend_calls(reports) == [(1, 1), (1, 2), (2, 1), (3, 1), (3, 2)]
+    # no backend; stage 1 then 2; stage 1 alone; a level failed at stage 1 and solved again
+    reports = [level(0, ()), level(1, (1, 2)), level(2, (1,)), level(3, (1, 1, 2))]
+    assert backend_calls(reports) == [(1, 1), (1, 2), (2, 1), (3, 1), (3, 1), (3, 2)]
 
 
 def test_the_hierarchy_puts_joint_space_tasks_below_the_others():

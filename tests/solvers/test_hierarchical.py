@@ -135,7 +135,11 @@ def test_failed_lower_level_keeps_the_solution_above(monkeypatch, rng):
     monkeypatch.setattr(hierarchical_module, "solve_least_squares", fail_second_level)
     solution = HierarchicalStrategy().solve(levels, constraints, settings)
     assert not solution.success and solution.failed_level == 1 and len(calls) == 3
-    assert "level 1 failed: maximum iterations reached; x solves levels 0" in solution.status
+    assert solution.status == ("level 1 failed: maximum iterations reached; with the rows "
+                               "moved out to the point of the levels above: maximum "
+                               "iterations reached; x solves levels 0")
+    assert solution.levels[1].solve_time == pytest.approx(2e-4)  # both attempts
+    assert solution.levels[1].iterations == 14
     np.testing.assert_array_equal(solution.x, level0.x)
     assert [s.success for s in solution.levels] == [True, False]
     assert solution.level_costs[0] == pytest.approx(level0.level_costs[0], abs=1e-20)
@@ -185,6 +189,9 @@ def test_a_level_failed_at_the_point_above_is_solved_again_with_its_rows_moved_o
     assert solution.success, solution.status
     assert len(blocks) == 4  # level 0, level 1 failed, level 1 again, level 2
     assert "rows moved out to the point of the levels above" in solution.levels[1].status
+    # the made-up failure called no backend; the retry's calls are level 1's
+    assert solution.levels[1].stages in ((), (1,), (1, 2))
+    assert solution.levels[1].solve_time >= 1e-4  # the failed attempt's time counts too
     retry = blocks[2]
     assert np.all(retry.h >= blocks[1].h) and np.all(retry.G @ above < retry.h)
     np.testing.assert_array_equal(retry.A, blocks[1].A)  # E0 x = E0 x0* is kept

@@ -14,6 +14,7 @@ from wbc.solvers import (
     SolverSettings,
     WeightedStrategy,
     independent_equalities,
+    observe_qps,
     solve_least_squares,
     state_least_squares,
 )
@@ -41,6 +42,20 @@ def test_a_flat_direction_an_inequality_pins_is_refined(backend):
         assert solution.success, solution.status
         assert "flat directions refined" in solution.status
         np.testing.assert_allclose(solution.x, [0.8, 0.2], rtol=0, atol=1e-8)
+
+
+def test_the_stages_list_each_backend_call(backend):
+    """() when the unconstrained optimum meets every row, (1, 2) with a refinement, and
+    exactly as many entries as QPs reached the backend."""
+    objective = [Objective(np.array([[1.0, 1.0]]), np.array([1.0]))]
+    calls = []
+    settings = SolverSettings(backend, tolerance=1e-10)
+    with observe_qps(lambda problem, _: calls.append(problem)):
+        _, free = _solve(objective, Constraints(2, lb=-np.ones(2), ub=np.ones(2)), settings)
+        assert free.stages == () and not calls
+        _, pinned = _solve(objective, Constraints(2, lb=np.array([0.8, -5.0]),
+                                                  ub=np.array([5.0, 5.0])), settings)
+    assert pinned.stages == (1, 2) and len(calls) == 2
 
 
 def test_the_force_split_is_the_least_norm_one_on_every_backend(backend, rng):

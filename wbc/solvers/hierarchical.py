@@ -113,7 +113,7 @@ class HierarchicalStrategy(Strategy):
                 level=i, success=result.success, status=result.status,
                 primal_residual=result.primal_residual, solve_time=result.solve_time,
                 iterations=result.iterations, equality_rows=equalities.shape[0],
-                dropped_rows=dropped))
+                dropped_rows=dropped, stages=result.stages))
             last = result
             if not result.success:
                 failed, reason = i, result.status
@@ -137,18 +137,30 @@ class HierarchicalStrategy(Strategy):
                         block: Constraints, constraints: Constraints, above: np.ndarray,
                         settings: SolverSettings, failure: Solution) -> Solution:
         """The level again, its inequalities and bounds moved out to contain the point
-        ``above`` of the levels above by ε (module docstring); ``failure`` if it fails too
-        or if its point violates ``constraints`` by more than ε accepts."""
+        ``above`` of the levels above by ε (module docstring); still a failure if this
+        fails too or if its point violates ``constraints`` by more than ε accepts. Times,
+        iterations and backend calls count both attempts."""
         loosened = block.loosened_to(above, settings.tolerance)
         result = self._solve_level(level, rows, targets, loosened, settings)
-        if not result.success:
-            return failure
-        violation = constraints.violation(result.x)
-        if violation > settings.primal_threshold(residual_scale(constraints, result.x)):
-            return failure
+        both = dict(
+            solve_time=failure.solve_time + result.solve_time,
+            iterations=(None if failure.iterations is None or result.iterations is None
+                        else failure.iterations + result.iterations),
+            stages=failure.stages + result.stages)
+        if result.success:
+            violation = constraints.violation(result.x)
+            threshold = settings.primal_threshold(residual_scale(constraints, result.x))
+            if violation <= threshold:
+                return dataclasses.replace(
+                    result, primal_residual=violation, **both,
+                    status=f"{result.status}; rows moved out to the point of the levels above")
+            reason = f"its point violates the constraints by {violation:.3g} > {threshold:.3g}"
+        else:
+            reason = result.status
         return dataclasses.replace(
-            result, primal_residual=violation,
-            status=f"{result.status}; rows moved out to the point of the levels above")
+            failure, **both,
+            status=f"{failure.status}; with the rows moved out to the point of the levels "
+                   f"above: {reason}")
 
     def _report(self, checked: list[list[Objective]], constraints: Constraints | None,
                 settings: SolverSettings, x: np.ndarray | None, last: Solution | None,

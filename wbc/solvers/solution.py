@@ -22,6 +22,9 @@ class LevelStatistics:
         iterations: backend iterations, None if the backend does not report them.
         equality_rows: independent equality rows of this QP.
         dropped_rows: dependent equality rows removed before solving.
+        stages: the stage (1: the whole QP, 2: its flat directions) of each backend call
+            made for this level, in order; a level solved again with its rows moved
+            out (:mod:`wbc.solvers.hierarchical`) lists both attempts' calls.
     """
 
     level: int
@@ -32,6 +35,7 @@ class LevelStatistics:
     iterations: int | None
     equality_rows: int
     dropped_rows: int
+    stages: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +66,8 @@ class Solution:
         level_costs: Σ ω² ‖A x − b‖² of each level's objectives at ``x``
             (strategies only; empty otherwise).
         failed_level: index of the level whose QP failed, None if none did.
+        stages: the stage (1: the whole QP, 2: its flat directions) of each backend call
+            of a two-stage solve (:mod:`wbc.solvers.two_stage`), in order; () otherwise.
     """
 
     x: np.ndarray | None
@@ -77,3 +83,4 @@ class Solution:
     levels: tuple[LevelStatistics, ...] = ()
     level_costs: tuple[float, ...] = ()
     failed_level: int | None = None
+    stages: tuple[int, ...] = ()

@@ -127,7 +127,8 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
         A :class:`Solution` over x: success when stage 1 was accepted and x violates
         the constraints by less than ``settings.primal_threshold``; ``dual_residual``
         and ``duality_gap`` are stage 1's (its QP is the whole problem, over u);
-        ``objective`` is ½ xᵀPx + qᵀx of the QP as given; times and iterations are summed.
+        ``objective`` is ½ xᵀPx + qᵀx of the QP as given; times and iterations are summed;
+        ``stages`` lists the stage of each backend call ((), (1,) or (1, 2)).
     """
     constraints = qp.constraints
     if constraints.lb is not None and constraints.ub is not None:
@@ -171,13 +172,17 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
         first = solve_checked_qp(qp.first_stage(flat_curvature), stage_settings(qp, settings),
                                  guess)
         if not first.success:
-            return dataclasses.replace(first, x=None, primal_residual=np.inf, objective=None)
+            return dataclasses.replace(first, x=None, primal_residual=np.inf, objective=None,
+                                       stages=(1,))
         u = first.x.copy()
     status, iterations, solve_time = first.status, first.iterations, first.solve_time
+    stages: tuple[int, ...] = ()
     if u is not None:
+        stages = (1,)
         relaxation = settings.tolerance
         refinement = qp.second_stage(u, relaxation)
         if refinement is not None:
+            stages = (1, 2)
             second = solve_checked_qp(refinement, settings,
                                       u[qp.flat] if settings.uses_warm_start else None)
             solve_time += second.solve_time
@@ -196,8 +201,9 @@ def solve_least_squares(qp: LeastSquaresQP, settings: SolverSettings,
         return dataclasses.replace(
             _failure(settings, f"{status}, but the constraint violation {residual:.3g} "
                                f"exceeds {threshold:.3g}", first),
-            primal_residual=residual, solve_time=solve_time, iterations=iterations)
+            primal_residual=residual, solve_time=solve_time, iterations=iterations,
+            stages=stages)
     return Solution(x=x, success=True, status=status, primal_residual=residual,
                     dual_residual=first.dual_residual, duality_gap=first.duality_gap,
                     objective=qp.cost(x), solve_time=solve_time, backend=settings.backend,
-                    iterations=iterations)
+                    iterations=iterations, stages=stages)

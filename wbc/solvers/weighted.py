@@ -62,7 +62,7 @@ class WeightedStrategy(Strategy):
             level=0, success=result.success, status=result.status,
             primal_residual=residual, solve_time=result.solve_time,
             iterations=result.iterations, equality_rows=reduced_block.n_eq,
-            dropped_rows=dropped)
+            dropped_rows=dropped, stages=result.stages)
         if result.success:
             self._remember(0, result.x)
         costs = level_costs(checked, result.x) if result.x is not None else ()
