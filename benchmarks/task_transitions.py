@@ -1,17 +1,20 @@
 """Transitions in the task set, weighted vs hierarchical strategy (thesis §3.4.1, Fig. 3.18).
 
-Run: ``OMP_NUM_THREADS=1 python benchmarks/task_transitions.py [--out DIR]``.
+Run: ``OMP_NUM_THREADS=1 python benchmarks/task_transitions.py [--out DIR] [--results DIR]``.
 Runs ``configs/transitions_weighted.yaml`` and ``configs/transitions_hierarchical.yaml``
 (the same grab, carry and put-down sequence: weights moved over 0.5 s, or priority
-levels switched at once), writes each run's folder under DIR and ``DIR/fig_3_18.png`` (importances over torques, side by side), and prints per run
-the QP failures, the box's distance to its target place, the largest per-step torque
-jump, and the ratio of the two runs' largest jumps (the weighted run's should be at most
-a third of the hierarchical one's).
+levels switched at once). Writes each run's folder under DIR (default: a temporary
+one), and ``task_transitions.png`` (Fig. 3.18: importances over torques, side by side)
+and ``task_transitions.json`` in the results folder (default: ``benchmarks/results``).
+Prints per run the QP failures, the box's distance to its target place and the largest
+per-step torque jump, and the ratio of the two runs' largest jumps (the weighted run's
+should be at most a third of the hierarchical one's).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -26,11 +29,16 @@ CONFIGS = {
     "weighted": ROOT / "configs" / "transitions_weighted.yaml",
     "hierarchical": ROOT / "configs" / "transitions_hierarchical.yaml",
 }
+SUMMARY = ("qp_failures", "first_failure_time", "box_target_error", "closure_violation",
+           "max_torque_jump", "max_torque_jump_time", "max_torque_jump_joint", "wall_time")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default: a temporary one)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="folder of the runs (default: a temporary one)")
+    parser.add_argument("--results", type=Path, default=Path(__file__).parent / "results",
+                        help="folder of the figure and the summary")
     args = parser.parse_args()
     out = args.out or Path(tempfile.mkdtemp(prefix="wbc-transitions-"))
     print(f"OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS')}; output in {out}")
@@ -46,9 +54,14 @@ def main() -> None:
               + (f"; {result.error}" if result.error else ""))
     ratio = metrics["weighted"]["max_torque_jump"] / metrics["hierarchical"]["max_torque_jump"]
     print(f"torque jump ratio weighted / hierarchical: {ratio:.3f} (criterion: ≤ 1/3)")
-    figure = plot_task_transitions([out / s / "log.h5" for s in CONFIGS], out / "fig_3_18.png",
-                                   list(CONFIGS), "Fig. 3.18: transitions in the task set")
-    print(f"figure: {figure}")
+    args.results.mkdir(parents=True, exist_ok=True)
+    figure = plot_task_transitions([out / s / "log.h5" for s in CONFIGS],
+                                   args.results / "task_transitions.png", list(CONFIGS),
+                                   "Fig. 3.18: transitions in the task set")
+    summary = {strategy: {key: m[key] for key in SUMMARY} for strategy, m in metrics.items()}
+    summary["torque_jump_ratio"] = ratio
+    (args.results / "task_transitions.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(f"written {figure} and {args.results / 'task_transitions.json'}")
 
 
 if __name__ == "__main__":
