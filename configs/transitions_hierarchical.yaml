@@ -162,3 +162,6 @@ outputs:
 expect:
   qp_failures: {max: 0}
   box_target_error: {max: 0.02}
+  box_final_speed: {max: 0.01}
+  closure_violation: {max: 0.001}
+  root_height_change: {max: 0.02}
