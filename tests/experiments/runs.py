@@ -8,12 +8,18 @@ import numpy as np
 from tests.scenarios.conftest import run_bundled
 
 
-def passed_metrics(name: str) -> dict:
-    """metrics.json of bundled config ``name``, which must pass its bounds without a failed QP."""
-    code, metrics, _ = run_bundled(name)
+def passed_metrics(name: str, *options: str) -> dict:
+    """metrics.json of bundled config ``name`` run with ``options``, which must pass its
+    bounds without a failed QP."""
+    code, metrics, _ = run_bundled(name, *options)
     assert code == 0, metrics["expect"]
     assert metrics["qp_failures"] == 0 and metrics["error"] is None
     return metrics
+
+
+def log_file(name: str, *options: str) -> h5py.File:
+    """The run's log.h5, open for reading (close it, or use it in a ``with``)."""
+    return h5py.File(run_bundled(name, *options)[2] / "log.h5", "r")
 
 
 def logged(name: str, *datasets: str) -> dict[str, np.ndarray]:

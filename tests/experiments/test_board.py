@@ -9,10 +9,10 @@ from its reference, and return to their goals faster once the contact ends.
 
 from __future__ import annotations
 
-import h5py
 import numpy as np
 import pytest
 
+from tests.experiments.runs import log_file, passed_metrics
 from tests.plots.conftest import assert_drawn, colour_fraction, ink_fraction, png_pixels
 from tests.scenarios.conftest import run_bundled
 from wbc.plots import DPI, FIGURE_SIZE, RunLog
@@ -24,15 +24,8 @@ BOARD_REST_TOP = 0.58  # the board's top face at rest [m]
 HAND_HEIGHT = 0.6  # every palm point, and the hands' goals [m]
 
 
-def _metrics(name: str) -> dict:
-    code, metrics, _ = run_bundled(name)
-    assert code == 0, metrics["expect"]
-    return metrics
-
-
 def test_the_board_meets_the_hands_at_eight_points_the_controller_ignores():
-    _, _, out = run_bundled(SOFT)
-    with h5py.File(out / "log.h5", "r") as log:
+    with log_file(SOFT) as log:
         board_contacts = sorted(n for n in log["constraints"] if n.startswith("board_"))
         forces = np.array([log[f"constraints/{n}/force"][()][:, 2] for n in board_contacts])
         controller_contacts = sorted(log["control/contacts"])
@@ -41,19 +34,19 @@ def test_the_board_meets_the_hands_at_eight_points_the_controller_ignores():
     assert forces.sum(axis=0).max() > 0.1  # the board pushes the hands up [N]
     assert np.all(forces >= -1e-9)  # and never pulls them
     for name in (SOFT, STIFF):
-        metrics = _metrics(name)
+        metrics = passed_metrics(name)
         assert 0.2 < metrics["contact_start"] < metrics["contact_end"] < 1.5
         assert metrics["qp_failures"] == 0
 
 
 def test_stiffer_hands_bear_a_larger_contact_force():
-    soft, stiff = _metrics(SOFT), _metrics(STIFF)
+    soft, stiff = passed_metrics(SOFT), passed_metrics(STIFF)
     assert stiff["peak_contact_force"] > 1.5 * soft["peak_contact_force"] > 0.1
     assert stiff["contact_impulse"] > 1.5 * soft["contact_impulse"]
 
 
 def test_stiffer_hands_track_the_board_worse():
-    soft, stiff = _metrics(SOFT), _metrics(STIFF)
+    soft, stiff = passed_metrics(SOFT), passed_metrics(STIFF)
     assert stiff["board_contact_tracking_error"] > 1.25 * soft["board_contact_tracking_error"]
     assert stiff["board_tracking_error"] > soft["board_tracking_error"]
     assert stiff["board_peak"] < soft["board_peak"] - 0.004  # held ≥ 4 mm lower [m]
@@ -61,7 +54,7 @@ def test_stiffer_hands_track_the_board_worse():
 
 
 def test_stiffer_hands_return_to_their_goals_faster():
-    soft, stiff = _metrics(SOFT), _metrics(STIFF)
+    soft, stiff = passed_metrics(SOFT), passed_metrics(STIFF)
     assert 0.0 <= stiff["hand_return_time"] < 0.5 * soft["hand_return_time"]
     assert soft["hand_return_time"] < 1.5
     for metrics in (soft, stiff):

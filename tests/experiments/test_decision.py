@@ -20,6 +20,7 @@ import h5py
 import numpy as np
 import pytest
 
+from tests.experiments.runs import log_file, passed_metrics
 from tests.plots.conftest import assert_drawn
 from tests.scenarios.conftest import CONFIGS, run_bundled
 from wbc.config import load_config
@@ -32,17 +33,6 @@ THRESHOLD = 0.5  # the rules files' election threshold
 LIFT = 0.1  # the lift's rise [m]
 DT = 0.01  # the configs' time step [s]
 PERSIST = 0.45  # how long the heavy box's imbalance lasts before the drop and the step [s]
-
-
-def _metrics(name: str, *options: str) -> dict:
-    code, metrics, _ = run_bundled(name, *options)
-    assert code == 0, metrics["expect"]
-    assert metrics["qp_failures"] == 0
-    return metrics
-
-
-def _log(name: str, *options: str) -> h5py.File:
-    return h5py.File(run_bundled(name, *options)[2] / "log.h5", "r")
 
 
 def _notes(metrics: dict, action: str) -> list[tuple[float, str]]:
@@ -75,7 +65,7 @@ def test_no_config_orders_the_actions_only_the_rules_elect_them(name):
 
 
 def test_a_near_box_is_grabbed_after_getting_up_without_walking():
-    metrics = _metrics(NEAR)
+    metrics = passed_metrics(NEAR)
     up = _when(metrics, "get_up", "seat contacts opened")
     grabbed = _when(metrics, "grab", "closures closed")
     lifted = _when(metrics, "lift", "lift by")
@@ -83,20 +73,20 @@ def test_a_near_box_is_grabbed_after_getting_up_without_walking():
     assert metrics["peak_interests"]["walk"] < THRESHOLD  # never elected
     assert "walk" not in metrics["action_sequence"]
     assert metrics["box_rise"] == pytest.approx(LIFT, abs=0.01)
-    with _log(NEAR) as log:  # seated, then standing: the percepts that elect get_up and grab
+    with log_file(NEAR) as log:  # seated, then standing: the percepts that elect get_up and grab
         sitting = _series(log, "isSitting")
         assert sitting[1] == 1.0 and sitting[-1] == 0.0
         assert _series(log, "isNear")[1] == 0.0 and _series(log, "isNear")[-1] == 1.0
 
 
 def test_a_far_box_needs_a_walk_between_getting_up_and_grabbing():
-    metrics = _metrics(FAR)
+    metrics = passed_metrics(FAR)
     up = _when(metrics, "get_up", "seat contacts opened")
     start = _when(metrics, "walk", "walk to")
     end = _when(metrics, "walk", "walk ended at its goal")
     grabbed = _when(metrics, "grab", "closures closed")
     assert up < start < grabbed and _when(metrics, "lift", "lift by") > grabbed
-    with _log(FAR) as log:
+    with log_file(FAR) as log:
         time = _decision_times(log)
         walk = log["decision/walk/interest"][:]
         during = (time >= start + 0.01) & (time <= end)
@@ -107,7 +97,7 @@ def test_a_far_box_needs_a_walk_between_getting_up_and_grabbing():
 
 
 def test_the_door_opens_past_twice_its_first_push_in_three_pushes_of_the_nearer_hand():
-    metrics = _metrics(DOOR)
+    metrics = passed_metrics(DOOR)
     angles = np.abs(metrics["push_angles"])
     assert len(angles) == 3
     assert angles[0] > np.radians(20.0)  # the first push goes as far as the arm does
@@ -123,7 +113,7 @@ def test_the_door_opens_past_twice_its_first_push_in_three_pushes_of_the_nearer_
 
 
 def test_a_reach_too_long_is_corrected_by_one_step_toward_the_box():
-    metrics = _metrics(UNCERTAIN)
+    metrics = passed_metrics(UNCERTAIN)
     problem = _when(metrics, "grab", "no progress")
     stepped = _when(metrics, "make_step", "walk to")
     arrived = _when(metrics, "make_step", "walk ended")
@@ -131,7 +121,7 @@ def test_a_reach_too_long_is_corrected_by_one_step_toward_the_box():
     assert problem <= stepped <= problem + 0.05  # Correct Position elected at once
     assert stepped < grabbed and _when(metrics, "lift", "lift by") > grabbed
     assert metrics["steps_made"] == 1 and metrics["peak_interests"]["walk"] < THRESHOLD
-    with _log(UNCERTAIN) as log:
+    with log_file(UNCERTAIN) as log:
         time = _decision_times(log)
         stalled = (time > problem - 0.5) & (time <= problem)
         # the hands stopped short of the box: ≈ 0 m/s, more than the closing 5 mm away (Fig. 4.9)
@@ -147,17 +137,17 @@ def test_a_reach_too_long_is_corrected_by_one_step_toward_the_box():
 
 
 def test_a_light_box_is_moved_across_the_table_without_corrective_action():
-    metrics = _metrics(LIGHT)
+    metrics = passed_metrics(LIGHT)
     assert metrics["steps_made"] == 0 and "make_step" not in metrics["action_sequence"]
     assert len([w for _, w in _notes(metrics, "release") if "opened" in w]) == 1
     assert metrics["box_target_error"] <= 0.05
-    with _log(LIGHT) as log:
+    with log_file(LIGHT) as log:
         assert _series(log, "isWellBalanced")[1:].min() == 1.0  # the test never worried
     assert metrics["com_margin_min"] > 0.05 and metrics["zmp_inside"] == 1.0
 
 
 def test_a_heavy_box_is_dropped_a_step_is_made_toward_the_critical_side_then_it_is_placed():
-    metrics = _metrics(HEAVY)
+    metrics = passed_metrics(HEAVY)
     drop = _when(metrics, "release", "closures opened", 0)
     step = _when(metrics, "make_step", "walk to")
     regrab = _when(metrics, "grab", "closures closed", 1)
@@ -165,7 +155,7 @@ def test_a_heavy_box_is_dropped_a_step_is_made_toward_the_critical_side_then_it_
     carried = _when(metrics, "carry", "carry to", 0)
     assert carried < drop < carried + 4.0  # dropped during the move
     assert abs(step - drop) <= 0.01 and drop < regrab < placed
-    with _log(HEAVY) as log:
+    with log_file(HEAVY) as log:
         time = _decision_times(log)
         before = (time > drop - PERSIST) & (time <= drop)
         # the equilibrium test fired: the capture point 5 cm or less from the border, lastingly
@@ -201,7 +191,7 @@ def _variant_options(variant: str) -> tuple[str, ...]:
 @pytest.mark.slow  # the twins: the near (0.1 kg, ahead) and far (a walk) tests above
 @pytest.mark.parametrize("variant", sorted(VARIANTS))
 def test_other_boxes_are_got_all_the_same(variant):
-    metrics = _metrics(NEAR, *_variant_options(variant))
+    metrics = passed_metrics(NEAR, *_variant_options(variant))
     sequence = metrics["action_sequence"]
     assert sequence.index("get_up") < sequence.index("grab") < sequence.index("lift")
     assert ("walk" in sequence) == (variant == "farther")  # only the farther box needs a walk

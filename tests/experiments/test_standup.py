@@ -17,10 +17,10 @@ removal's largest torque jump ≤ 1/5 of the abrupt one's, the rate limit never 
 
 from __future__ import annotations
 
-import h5py
 import numpy as np
 import pytest
 
+from tests.experiments.runs import log_file, passed_metrics
 from tests.lqp.conftest import BACKENDS, TOLERANCE
 from tests.plots.conftest import assert_drawn
 from tests.scenarios.conftest import CONFIGS, run_bundled
@@ -40,16 +40,6 @@ RUNS = (ABRUPT, SOFT, RATE)
 FEET = ["lf1", "lf2", "lf3", "lf4", "rf1", "rf2", "rf3", "rf4"]
 SEAT = ["l_gluteal", "r_gluteal"]
 RATE_BOUND = 100.0 * 0.01  # τ̇_max dt of standup_rate_limit [N·m]
-
-
-def _metrics(name: str) -> dict:
-    code, metrics, _ = run_bundled(name)
-    assert code == 0, metrics["expect"]
-    return metrics
-
-
-def _log(name: str):
-    return h5py.File(run_bundled(name)[2] / "log.h5", "r")
 
 
 @pytest.fixture(scope="module")
@@ -80,17 +70,17 @@ def test_the_robot_sits_on_the_seat_behind_it_with_its_soles_on_the_floor(seated
 def test_the_standing_height_is_the_bundled_standing_posture_root_height():
     standing = Experiment.from_file(CONFIGS["standing"])
     for name in RUNS:
-        assert _metrics(name)["standing_height"] == pytest.approx(standing.q0[2], abs=1e-9)
+        assert passed_metrics(name)["standing_height"] == pytest.approx(standing.q0[2], abs=1e-9)
 
 
 @pytest.mark.parametrize("name", RUNS)
 def test_the_robot_ends_standing_within_3_s_its_com_over_the_feet(name):
-    metrics = _metrics(name)
+    metrics = passed_metrics(name)
     assert metrics["qp_failures"] == 0
     assert metrics["time_to_stand"] <= 3.0
     assert metrics["pelvis_height_error"] < 0.02
     assert metrics["final_com_margin"] > 0.05  # the feet's polygon is 0.13 m deep
-    with _log(name) as log:
+    with log_file(name) as log:
         com = log["com"][-1, :2]
         points = np.array([log[f"frames/{f}"][-1, :3] for f in FEET])
     assert SupportPolygon.from_points(points).signed_distance(com) > 0.05
@@ -98,9 +88,9 @@ def test_the_robot_ends_standing_within_3_s_its_com_over_the_feet(name):
 
 @pytest.mark.parametrize("name", RUNS)
 def test_the_seat_is_left_when_the_com_enters_the_feet_polygon(name):
-    metrics = _metrics(name)
+    metrics = passed_metrics(name)
     trigger = metrics["events"][0]
-    with _log(name) as log:
+    with log_file(name) as log:
         timeline = log["timeline"][()]
         row = int(np.argmin(np.abs(timeline - trigger["t"])))
         feet = np.array([log[f"frames/{f}"][row, :3] for f in FEET])
@@ -112,10 +102,10 @@ def test_the_seat_is_left_when_the_com_enters_the_feet_polygon(name):
 
 @pytest.mark.parametrize("name", RUNS)
 def test_the_seat_bears_no_force_after_the_release(name):
-    metrics = _metrics(name)
+    metrics = passed_metrics(name)
     release = metrics["release_time"]
     assert metrics["seat_force_after_release"] == 0.0
-    with _log(name) as log:
+    with log_file(name) as log:
         after = log["timeline"][()] > release + 1e-9
         for seat in SEAT:
             assert np.all(log[f"constraints/{seat}/force"][after] == 0.0)
@@ -124,26 +114,26 @@ def test_the_seat_bears_no_force_after_the_release(name):
 
 
 def test_the_abrupt_removal_makes_the_largest_torque_jump_at_the_release():
-    metrics = _metrics(ABRUPT)
+    metrics = passed_metrics(ABRUPT)
     assert metrics["max_torque_jump_time"] == pytest.approx(metrics["release_time"], abs=1e-9)
     assert metrics["max_torque_jump"] > 5.0  # [N·m], against ≈ 1 N·m elsewhere
     assert metrics["seat_force_at_release"] > 40.0  # the seat still bore ≈ 66 N
 
 
 def test_the_soft_removal_cuts_the_largest_torque_jump_fivefold():
-    abrupt, soft = _metrics(ABRUPT), _metrics(SOFT)
+    abrupt, soft = passed_metrics(ABRUPT), passed_metrics(SOFT)
     assert soft["max_torque_jump"] <= abrupt["max_torque_jump"] / 5.0
 
 
 def test_the_soft_removal_follows_the_thesis_sequence():
-    metrics = _metrics(SOFT)
+    metrics = passed_metrics(SOFT)
     times = {event["event"]: event["t"] for event in metrics["events"]}
     assert times["release_seat"] == pytest.approx(times["unload_seat"] + 0.5, abs=1e-9)
     assert times["stand"] == pytest.approx(times["release_seat"] + 0.5, abs=1e-9)
     assert metrics["release_time"] == pytest.approx(times["release_seat"], abs=1e-9)
     # the force tasks emptied the seat before it was opened
     assert metrics["seat_force_at_release"] < 1.0
-    with _log(SOFT) as log:
+    with log_file(SOFT) as log:
         timeline = log["timeline"][()]
         before = (timeline > times["release_seat"] - 0.05) & (timeline <= times["release_seat"])
         for seat in SEAT:
@@ -164,15 +154,15 @@ def test_every_backend_empties_and_leaves_the_seat_alike(backend):
     if backend == "osqp":
         options += ["--set", "controller.max_iterations=20000"]
     code, metrics, _ = run_bundled(SOFT, *options)
-    reference = _metrics(SOFT)
+    reference = passed_metrics(SOFT)
     assert code == 0 and metrics["error"] is None and metrics["qp_failures"] == 0
     assert metrics["release_time"] == pytest.approx(reference["release_time"], abs=1e-9)
     assert metrics["seat_force_at_release"] < 1.0
-    assert metrics["max_torque_jump"] <= _metrics(ABRUPT)["max_torque_jump"] / 5.0
+    assert metrics["max_torque_jump"] <= passed_metrics(ABRUPT)["max_torque_jump"] / 5.0
 
 
 def test_the_torque_rate_limit_is_never_exceeded():
-    metrics = _metrics(RATE)
+    metrics = passed_metrics(RATE)
     assert metrics["max_torque_jump"] <= RATE_BOUND * (1.0 + 1e-6)
     with RunLog(run_bundled(RATE)[2] / "log.h5") as log:
         jumps = torque_jumps(log)[2:]
@@ -183,9 +173,9 @@ def test_the_torque_rate_limit_is_never_exceeded():
 
 def test_only_the_rate_limited_removal_sinks_into_the_opened_seat():
     # §2.3.6.2: Eq. 2.49 keeps τ continuous but lets the robot drop while τ catches up
-    assert _metrics(ABRUPT)["seat_clearance"] > -1e-3
-    assert _metrics(SOFT)["seat_clearance"] > -1e-3
-    assert _metrics(RATE)["seat_clearance"] < -5e-3
+    assert passed_metrics(ABRUPT)["seat_clearance"] > -1e-3
+    assert passed_metrics(SOFT)["seat_clearance"] > -1e-3
+    assert passed_metrics(RATE)["seat_clearance"] < -5e-3
 
 
 def test_the_comparison_figure_shows_the_three_runs(tmp_path):
