@@ -5,10 +5,19 @@ from __future__ import annotations
 import gc
 
 import numpy as np
+import pytest
 
 from tests.plots.conftest import colour_fraction, ink_fraction, png_pixels
 from wbc.plots import DPI, FIGURE_SIZE, RunLog
-from wbc.plots.style import failed_intervals, new_figure, save_figure, step_values
+from wbc.exceptions import ConfigError
+from wbc.plots.style import (
+    column_labels,
+    failed_intervals,
+    new_figure,
+    plot_logs,
+    save_figure,
+    step_values,
+)
 
 
 def test_step_values_take_row_one_for_row_zero():
@@ -55,3 +64,35 @@ def test_an_axes_without_data_is_not_taken_for_a_plot(standing_log, tmp_path):
     pixels = png_pixels(path)
     assert ink_fraction(pixels) > 0.01  # frame, ticks and labels are ink ...
     assert colour_fraction(pixels) == 0.0  # ... but no data line
+
+
+def test_column_labels_default_to_the_experiments_and_must_match_the_logs(standing_log):
+    with RunLog(standing_log) as log:
+        assert column_labels([log, log], None, "a figure") == [log.experiment] * 2
+        assert column_labels([log], ["mine"], "a figure") == ["mine"]
+        with pytest.raises(ConfigError, match="a figure needs one label per log"):
+            column_labels([log], ["a", "b"], "a figure")
+    with pytest.raises(ConfigError, match="a figure needs at least one run log"):
+        column_labels([], None, "a figure")
+
+
+def test_plot_logs_writes_the_figure_and_closes_the_logs_even_on_an_error(standing_log,
+                                                                           tmp_path):
+    seen = []
+
+    def draw(logs):
+        assert all(log.has("/timeline") for log in logs)  # open while drawn
+        seen.extend(logs)
+        return new_figure(logs[0], "test")
+
+    path = plot_logs([standing_log, standing_log], tmp_path / "fig.png", draw)
+    assert path.is_file() and len(seen) == 2
+    assert not any(log.has("/timeline") for log in seen)  # closed: no dataset reads
+
+    def fail(logs):
+        seen[:] = logs
+        raise ValueError("no figure")
+
+    with pytest.raises(ValueError):
+        plot_logs([standing_log], tmp_path / "other.png", fail)
+    assert not seen[0].has("/timeline") and not (tmp_path / "other.png").exists()

@@ -13,21 +13,15 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from wbc.exceptions import ConfigError
 from wbc.plots.board import draw_board
 from wbc.plots.run_log import RunLog
-from wbc.plots.style import DPI, FIGURE_SIZE, save_figure, small_legend
+from wbc.plots.style import DPI, FIGURE_SIZE, column_labels, plot_logs, small_legend
 
 
 def board_comparison_figure(logs: Sequence[RunLog], labels: Sequence[str] | None = None,
                             title: str = "moving board") -> Figure:
     """The figure of ``logs`` side by side, column titles ``labels`` (default: experiments)."""
-    if not logs:
-        raise ConfigError("a board comparison needs at least one run log")
-    labels = list(labels) if labels is not None else [log.experiment for log in logs]
-    if len(labels) != len(logs):
-        raise ConfigError(f"a board comparison needs one label per log ({len(logs)}), "
-                          f"got {len(labels)}")
+    labels = column_labels(logs, labels, "a board comparison")
     width, height = FIGURE_SIZE
     figure = Figure(figsize=(width * (0.35 + 0.55 * len(logs)), height), dpi=DPI)
     FigureCanvasAgg(figure)
@@ -49,9 +43,4 @@ def board_comparison_figure(logs: Sequence[RunLog], labels: Sequence[str] | None
 def plot_board_comparison(logs: Sequence[str | Path], path: str | Path,
                           labels: Sequence[str] | None = None, title: str = "moving board") -> Path:
     """Write :func:`board_comparison_figure` of the log files ``logs`` to ``path``; returns it."""
-    opened = [RunLog(log) for log in logs]
-    try:
-        return save_figure(board_comparison_figure(opened, labels, title), path)
-    finally:
-        for log in opened:
-            log.close()
+    return plot_logs(logs, path, lambda opened: board_comparison_figure(opened, labels, title))

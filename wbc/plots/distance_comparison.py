@@ -14,10 +14,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from wbc.exceptions import ConfigError
 from wbc.plots.distances import DISTANCES_GROUP
 from wbc.plots.run_log import RunLog
-from wbc.plots.style import DPI, FIGURE_SIZE, save_figure, small_legend
+from wbc.plots.style import DPI, FIGURE_SIZE, column_labels, plot_logs, small_legend
 
 
 def minimal_distance(log: RunLog) -> np.ndarray:
@@ -33,9 +32,7 @@ def minimal_distance_figure(logs: Sequence[RunLog], labels: Sequence[str],
                             margin: float | None = None,
                             title: str = "smallest distance to the obstacles") -> Figure:
     """The figure of :func:`minimal_distance` [m] of each log vs time, labelled ``labels``."""
-    if not logs or len(labels) != len(logs):
-        raise ConfigError(f"a distance comparison needs one label per log, got {len(labels)} "
-                          f"labels for {len(logs)} logs")
+    labels = column_labels(logs, labels, "a distance comparison")
     figure = Figure(figsize=FIGURE_SIZE, dpi=DPI)
     FigureCanvasAgg(figure)
     figure.suptitle(title, fontsize=11)
@@ -57,9 +54,5 @@ def plot_minimal_distances(logs: Sequence[str | Path], path: str | Path, labels:
                            margin: float | None = None,
                            title: str = "smallest distance to the obstacles") -> Path:
     """Write :func:`minimal_distance_figure` of the log files ``logs`` to ``path``; returns it."""
-    opened = [RunLog(log) for log in logs]
-    try:
-        return save_figure(minimal_distance_figure(opened, labels, margin, title), path)
-    finally:
-        for log in opened:
-            log.close()
+    return plot_logs(logs, path,
+                     lambda opened: minimal_distance_figure(opened, labels, margin, title))

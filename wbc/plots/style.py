@@ -7,7 +7,8 @@ figure is freed as soon as the caller drops it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from wbc.exceptions import ConfigError
 from wbc.plots.run_log import RunLog
 
 #: Figure size [in] and resolution [dots per inch] of every plot: 960 × 600 pixels.
@@ -41,6 +43,28 @@ def save_figure(figure: Figure, path: str | Path) -> Path:
     figure.savefig(path, dpi=DPI, format="png")
     figure.clear()
     return path
+
+
+def column_labels(logs: Sequence[RunLog], labels: Sequence[str] | None,
+                  figure_name: str) -> list[str]:
+    """One title per log of a side-by-side figure: ``labels`` checked against ``logs``,
+    or the logs' experiments; ``figure_name`` names the figure in the errors."""
+    if not logs:
+        raise ConfigError(f"{figure_name} needs at least one run log")
+    labels = list(labels) if labels is not None else [log.experiment for log in logs]
+    if len(labels) != len(logs):
+        raise ConfigError(f"{figure_name} needs one label per log ({len(logs)}), "
+                          f"got {len(labels)}")
+    return labels
+
+
+def plot_logs(paths: Sequence[str | Path], path: str | Path,
+              draw: Callable[[list[RunLog]], Figure]) -> Path:
+    """Open the run logs ``paths``, write the figure ``draw`` makes of them to ``path``
+    (:func:`save_figure`) and close them; returns the written path."""
+    with ExitStack() as stack:
+        logs = [stack.enter_context(RunLog(log)) for log in paths]
+        return save_figure(draw(logs), path)
 
 
 def step_values(values: np.ndarray) -> np.ndarray:

@@ -21,23 +21,23 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from wbc.exceptions import ConfigError, DimensionError
+from wbc.exceptions import DimensionError
 from wbc.plots.run_log import RunLog
 from wbc.plots.style import (
     DPI,
     failed_intervals,
     mark_events,
+    column_labels,
     mark_failures,
-    save_figure,
+    plot_logs,
     step_values,
 )
-from wbc.plots.torques import LIMB_PATTERNS, OTHER_LIMB, limb_of
+from wbc.plots.torques import LIMB_COLOURS, limb_handles, limb_of
 from wbc.plots.weights import TASKS_GROUP, task_weights, weight_scale
 
 #: Width [in] of one run's column and height [in] of the figure.
 COLUMN_WIDTH = 5.0
 HEIGHT = 6.5
-LIMB_COLOURS = {limb: f"C{index}" for index, limb in enumerate((*LIMB_PATTERNS, OTHER_LIMB))}
 
 
 def strategy_of(log: RunLog) -> str:
@@ -109,12 +109,7 @@ def _draw_torques(ax: Axes, log: RunLog) -> None:
 def task_transitions_figure(logs: Sequence[RunLog], labels: Sequence[str] | None = None,
                             title: str = "transitions in the task set") -> Figure:
     """The figure of ``logs`` side by side, column titles ``labels`` (default: experiments)."""
-    if not logs:
-        raise ConfigError("a task transition figure needs at least one run log")
-    labels = list(labels) if labels is not None else [log.experiment for log in logs]
-    if len(labels) != len(logs):
-        raise ConfigError(f"a task transition figure needs one label per log ({len(logs)}), "
-                          f"got {len(labels)}")
+    labels = column_labels(logs, labels, "a task transition figure")
     tasks = sorted({task for log in logs for task in log.children(TASKS_GROUP)})
     colours = {task: f"C{index % 10}" for index, task in enumerate(tasks)}
     figure = Figure(figsize=(COLUMN_WIDTH * len(logs) + 1.2, HEIGHT), dpi=DPI)
@@ -142,10 +137,8 @@ def task_transitions_figure(logs: Sequence[RunLog], labels: Sequence[str] | None
     handles = [Line2D([], [], color=colours[task], lw=1.4, label=task) for task in tasks]
     grid[0, -1].legend(handles=handles, fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0),
                        borderaxespad=0.0, framealpha=0.8)
-    present = {limb_of(joint) for log in logs for joint in log.actuated_joint_names}
-    limbs = [Line2D([], [], color=colour, lw=1.2, label=limb)
-             for limb, colour in LIMB_COLOURS.items() if limb in present]
-    grid[1, -1].legend(handles=limbs, fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0),
+    joints = [joint for log in logs for joint in log.actuated_joint_names]
+    grid[1, -1].legend(handles=limb_handles(joints), fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0),
                        borderaxespad=0.0, framealpha=0.8)
     return figure
 
@@ -154,9 +147,4 @@ def plot_task_transitions(logs: Sequence[str | Path], path: str | Path,
                           labels: Sequence[str] | None = None,
                           title: str = "transitions in the task set") -> Path:
     """Write :func:`task_transitions_figure` of the log files ``logs`` to ``path``; returns it."""
-    opened = [RunLog(log) for log in logs]
-    try:
-        return save_figure(task_transitions_figure(opened, labels, title), path)
-    finally:
-        for log in opened:
-            log.close()
+    return plot_logs(logs, path, lambda opened: task_transitions_figure(opened, labels, title))

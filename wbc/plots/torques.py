@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from wbc.exceptions import DimensionError
 from wbc.plots.run_log import RunLog
@@ -34,6 +35,9 @@ LIMB_PATTERNS: dict[str, re.Pattern[str]] = {
 }
 #: Limb of the joints no pattern matches.
 OTHER_LIMB = "other"
+#: One colour per limb, for figures that draw every joint's torque on one axes.
+LIMB_COLOURS: dict[str, str] = {
+    limb: f"C{index}" for index, limb in enumerate((*LIMB_PATTERNS, OTHER_LIMB))}
 SIZE = (10.0, 6.0)
 
 
@@ -41,6 +45,13 @@ def limb_of(joint: str) -> str:
     """The limb of ``joint`` (a key of :data:`LIMB_PATTERNS`, or :data:`OTHER_LIMB`)."""
     return next((limb for limb, pattern in LIMB_PATTERNS.items() if pattern.match(joint)),
                 OTHER_LIMB)
+
+
+def limb_handles(joints) -> list[Line2D]:
+    """Legend entries of :data:`LIMB_COLOURS` for the limbs that ``joints`` contain."""
+    present = {limb_of(joint) for joint in joints}
+    return [Line2D([], [], color=colour, lw=1.2, label=limb)
+            for limb, colour in LIMB_COLOURS.items() if limb in present]
 
 
 def joints_by_limb(joints: tuple[str, ...]) -> dict[str, list[str]]:

@@ -18,19 +18,17 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from wbc.exceptions import ConfigError, DimensionError
 from wbc.plots.contact_forces import CONSTRAINTS_GROUP, CONTROL_CONTACTS_GROUP, soft_finger_contacts
 from wbc.plots.distances import is_floor_contact
 from wbc.plots.run_log import RunLog
-from wbc.plots.style import DPI, EVENT_COLOUR, save_figure, small_legend, step_values
-from wbc.plots.torques import LIMB_PATTERNS, OTHER_LIMB, limb_of
+from wbc.plots.style import DPI, EVENT_COLOUR, plot_logs, small_legend, step_values
+from wbc.plots.torques import LIMB_COLOURS, limb_handles, limb_of
 
 #: Width [in] of one run's column and height [in] of the figure.
 COLUMN_WIDTH = 4.2
 HEIGHT = 7.0
-LIMB_COLOURS = {limb: f"C{index}" for index, limb in enumerate((*LIMB_PATTERNS, OTHER_LIMB))}
 
 
 def seat_contacts(log: RunLog) -> list[str]:
@@ -122,18 +120,12 @@ def transition_comparison_figure(logs: Mapping[str, RunLog]) -> Figure:
     grid[0, 0].set_ylabel("torque [N·m]", fontsize=8)
     grid[1, 0].set_ylabel("seat force [N]", fontsize=8)
     grid[2, 0].set_ylabel("torque jump [N·m]", fontsize=8)
-    present = {limb_of(joint) for log in logs.values() for joint in log.actuated_joint_names}
-    limbs = [Line2D([], [], color=colour, lw=1.2, label=limb)
-             for limb, colour in LIMB_COLOURS.items() if limb in present]
-    grid[0, -1].legend(handles=limbs, fontsize=6, loc="upper right", framealpha=0.8)
+    joints = [joint for log in logs.values() for joint in log.actuated_joint_names]
+    grid[0, -1].legend(handles=limb_handles(joints), fontsize=6, loc="upper right", framealpha=0.8)
     return figure
 
 
 def plot_transition_comparison(logs: Mapping[str, str | Path], path: str | Path) -> Path:
     """Write the comparison of the run logs ``logs`` ({title: log.h5}) to ``path``."""
-    opened = {label: RunLog(log) for label, log in logs.items()}
-    try:
-        return save_figure(transition_comparison_figure(opened), path)
-    finally:
-        for log in opened.values():
-            log.close()
+    return plot_logs(list(logs.values()), path,
+                     lambda opened: transition_comparison_figure(dict(zip(logs, opened))))
