@@ -16,14 +16,13 @@ import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # before Pinocchio's OpenMP runtime starts
 
-import argparse  # noqa: E402
-import json  # noqa: E402
 import platform  # noqa: E402
 import warnings  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from chapter3 import bundled, command_line, write_results  # noqa: E402
 from wbc.model.resources import data_dir  # noqa: E402
 from wbc.scenarios.comparison import relative_torque_difference, run_in_lockstep, variant  # noqa: E402
 
@@ -87,22 +86,14 @@ def plot(rows: list[dict], path: Path) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, help="simulated time per run [s] (default: the config's)")
-    parser.add_argument("--experiments", nargs="+", default=EXPERIMENTS)
-    parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
-    args = parser.parse_args()
+    args = command_line(__doc__.splitlines()[0], EXPERIMENTS)
     warnings.simplefilter("ignore", RuntimeWarning)  # failed QPs are counted in the table
-    available = {p.stem for p in data_dir("configs").glob("*.yaml")}
     rows = []
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}")
     print(f"{'experiment':22s} {'tolerance':>9s} {'X [ms]':>8s} {'χ [ms]':>8s} "
           f"{'Δτ mean':>9s} {'Δτ max':>9s} {'fail X/χ':>8s}")
-    for name in args.experiments:
-        if name not in available:
-            print(f"{name}: no bundled config, skipped")
-            continue
+    for name in bundled(args.experiments):
         for tolerance in TOLERANCES:
             row = compare(name, tolerance, args.duration)
             rows.append(row)
@@ -110,10 +101,7 @@ def main() -> None:
                   f"{1e3 * row['action_step_mean']:8.2f} {row['torque_difference_mean']:9.2e} "
                   f"{row['torque_difference_max']:9.2e} "
                   f"{row['failures_full']:>3d}/{row['failures_action']:<3d}", flush=True)
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "formalisms.json").write_text(json.dumps(rows, indent=2) + "\n")
-    plot(rows, args.out / "formalisms.png")
-    print(f"written {args.out / 'formalisms.json'} and {args.out / 'formalisms.png'}")
+    write_results(args.out, "formalisms", rows, lambda path: plot(rows, path))
 
 
 if __name__ == "__main__":

@@ -14,13 +14,12 @@ import os
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # before Pinocchio's OpenMP runtime starts
 
-import argparse  # noqa: E402
-import json  # noqa: E402
 import warnings  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from chapter3 import bundled, command_line, write_results  # noqa: E402
 from wbc.model.resources import data_dir  # noqa: E402
 from wbc.scenarios.comparison import StepRecord, variant  # noqa: E402
 
@@ -81,19 +80,11 @@ def plot(rows: list[dict], path: Path) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, help="simulated time per run [s] (default: the config's)")
-    parser.add_argument("--experiments", nargs="+", default=EXPERIMENTS)
-    parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
-    args = parser.parse_args()
+    args = command_line(__doc__.splitlines()[0], EXPERIMENTS)
     warnings.simplefilter("ignore", RuntimeWarning)
-    available = {p.stem for p in data_dir("configs").glob("*.yaml")}
     rows = []
     print(f"OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}; cvxopt, tolerance 1e-10")
-    for name in args.experiments:
-        if name not in available:
-            print(f"{name}: no bundled config, skipped")
-            continue
+    for name in bundled(args.experiments):
         for label, (task_space, formalism) in CASES.items():
             row = run_case(name, task_space, formalism, args.duration)
             rows.append(row)
@@ -101,10 +92,7 @@ def main() -> None:
             print(f"{name:22s} {label:16s} update {1e3 * row['update']:6.2f}  tasks "
                   f"{1e3 * row['tasks']:6.2f}  solve {1e3 * row['solve']:6.2f}  total "
                   f"{1e3 * total:6.2f} ms  failures {row['failures']}", flush=True)
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "task_space.json").write_text(json.dumps(rows, indent=2) + "\n")
-    plot(rows, args.out / "task_space.png")
-    print(f"written {args.out / 'task_space.json'} and {args.out / 'task_space.png'}")
+    write_results(args.out, "task_space", rows, lambda path: plot(rows, path))
 
 
 if __name__ == "__main__":

@@ -14,13 +14,13 @@ should be at most a third of the hierarchical one's).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import tempfile
 from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # before Pinocchio's OpenMP runtime starts
 
+from chapter3 import RESULTS, write_results  # noqa: E402
 from wbc.plots.task_transitions import plot_task_transitions  # noqa: E402
 from wbc.scenarios import Experiment  # noqa: E402
 
@@ -37,7 +37,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=None,
                         help="folder of the runs (default: a temporary one)")
-    parser.add_argument("--results", type=Path, default=Path(__file__).parent / "results",
+    parser.add_argument("--results", type=Path, default=RESULTS,
                         help="folder of the figure and the summary")
     args = parser.parse_args()
     out = args.out or Path(tempfile.mkdtemp(prefix="wbc-transitions-"))
@@ -54,14 +54,11 @@ def main() -> None:
               + (f"; {result.error}" if result.error else ""))
     ratio = metrics["weighted"]["max_torque_jump"] / metrics["hierarchical"]["max_torque_jump"]
     print(f"torque jump ratio weighted / hierarchical: {ratio:.3f} (criterion: ≤ 1/3)")
-    args.results.mkdir(parents=True, exist_ok=True)
-    figure = plot_task_transitions([out / s / "log.h5" for s in CONFIGS],
-                                   args.results / "task_transitions.png", list(CONFIGS),
-                                   "Fig. 3.18: transitions in the task set")
     summary = {strategy: {key: m[key] for key in SUMMARY} for strategy, m in metrics.items()}
     summary["torque_jump_ratio"] = ratio
-    (args.results / "task_transitions.json").write_text(json.dumps(summary, indent=2) + "\n")
-    print(f"written {figure} and {args.results / 'task_transitions.json'}")
+    write_results(args.results, "task_transitions", summary, lambda path: plot_task_transitions(
+        [out / s / "log.h5" for s in CONFIGS], path, list(CONFIGS),
+        "Fig. 3.18: transitions in the task set"))
 
 
 if __name__ == "__main__":
