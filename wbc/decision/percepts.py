@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.model.shapes import Point, shape_distance
+from wbc.model.support import SupportPolygon
 
 if TYPE_CHECKING:
     from wbc.scenarios.experiment import Experiment
@@ -125,8 +126,6 @@ class RawPercepts:
         self._previous = (t, distance)
         percepts["dHandBoxRate"] = rate
         corners = np.array([model.frame_position(f) for f in self.feet])
-        from wbc.model.support import SupportPolygon
-
         polygon = SupportPolygon.from_points(corners)
         com, velocity = self.loaded_com()
         percepts["dCoMinCH"] = float(polygon.signed_distance(com[:2]))
