@@ -38,10 +38,15 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
 (g) its infeasibility test (thresholds not settable from Python) declares feasible
     walking QPs "primal infeasible" at ε = 1e-10: 12 of the first 60 steps of the
     bundled walk with spine and pelvis tasks, which then diverged under the fallback.
-    Such an answer is solved again with ``primal_infeasibility_solving = True`` (the
-    closest feasible point; accepted only if its primal residual meets ε, as any
-    answer): 0 failures on those steps. Not the default: on feasible problems that
-    mode stops at residuals ≈ 1.3 ε.
+    Such an answer is solved again with the proximal step ρ = ε (its default 1e-6
+    swamps the curvature ε of the flat directions, :mod:`wbc.solvers.two_stage`), and,
+    if still "infeasible", with ``primal_infeasibility_solving = True`` (the closest
+    feasible point; accepted only if its residuals meet ε, as any answer). The
+    closest-feasible answer alone passed or failed the duality-gap check by a margin
+    that changed with proxqp's rounding from run to run (1 of 12 runs of the walk's
+    first 0.3 s failed a step); with the ρ retry first, 0 of 40. Neither is the default: on feasible problems the
+    closest-feasible mode stops at residuals ≈ 1.3 ε, and ρ = ε alone, without the
+    closest-feasible retry, left 1-2 failed steps in each of those 40 runs.
 
 Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
 table above, and its entries in the test tables (``tests/solvers``).
@@ -114,11 +119,16 @@ class BackendProfile:
 
 def solve_with_proxqp(problem: qpsolvers.Problem, initvals: np.ndarray | None = None,
                       **options: Any) -> qpsolvers.Solution:
-    """proxqp through qpsolvers; a "primal infeasible" answer is solved again in its
-    closest-feasible mode (note (g))."""
+    """proxqp through qpsolvers; a "primal infeasible" answer is solved again with its
+    proximal step ρ at the tolerance, then in its closest-feasible mode (note (g))."""
     result = qpsolvers.solve_problem(problem, "proxqp", initvals=initvals, **options)
-    if "PRIMAL_INFEASIBLE" in str(_from_info("status")(result)):
-        retry = {**options, "primal_infeasibility_solving": True}
+    retries = []
+    if "eps_abs" in options and "rho" not in options:
+        retries.append({**options, "rho": options["eps_abs"]})
+    retries.append({**options, "primal_infeasibility_solving": True})
+    for retry in retries:
+        if "PRIMAL_INFEASIBLE" not in str(_from_info("status")(result)):
+            break
         result = qpsolvers.solve_problem(problem, "proxqp", initvals=initvals, **retry)
     return result
 
