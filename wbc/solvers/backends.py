@@ -44,9 +44,10 @@ quadprog  none: dual active set, exact up to rounding (e)              (none)
     feasible point; accepted only if its residuals meet ε, as any answer). The
     closest-feasible answer alone passed or failed the duality-gap check by a margin
     that changed with proxqp's rounding from run to run (1 of 12 runs of the walk's
-    first 0.3 s failed a step); with the ρ retry first, 0 of 40. Neither is the default: on feasible problems the
-    closest-feasible mode stops at residuals ≈ 1.3 ε, and ρ = ε alone, without the
-    closest-feasible retry, left 1-2 failed steps in each of those 40 runs.
+    first 0.3 s failed a step); with the ρ retry first, 0 of 40. Neither is the
+    default: on feasible problems the closest-feasible mode stops at residuals
+    ≈ 1.3 ε, and ρ = ε alone, without the closest-feasible retry, left 1-2 failed
+    steps in each of those 40 runs.
 
 Adding a backend: one :class:`BackendProfile` in :data:`BACKENDS`, its row in the
 table above, and its entries in the test tables (``tests/solvers``).
